@@ -11,9 +11,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
+#include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 #include <plumb_io/c3d.h>
 #include <plumb_io/opensim_table.h>
@@ -360,10 +362,58 @@ json residual_stats(const std::vector<plumb_frame_result>& res, double t0, doubl
 }
 
 // ------------------------------------------------------------ moments
-// Our anatomical flexion moments (joint_moments.csv) against an OpenSim
-// inverse-dynamics table (Gait2354/2392 coordinate names). OpenSim's
-// hip_flexion and ankle_angle share our signs; knee_angle is extension-
-// positive, so it is negated (docs/dynamics.md).
+// How much of a moment difference a joint-centre offset explains. Moving a
+// joint centre by d changes the moment of the ground force F about it by
+// -d x F, so on the flexion axis e the difference is linear in F:
+// diff = c . F + c0 with c = d x e, perpendicular to e (c0 takes the rest:
+// the gravity and inertia of the segments below change too, far less).
+// Fitted by least squares over the samples where the same foot carries
+// > 20 N, with e the mean left-right direction of the hip centres (the
+// flexion axes of straight walking; the mediolateral force is too small to
+// fit a lever on); |c| is the offset of the centre across the flexion axis
+// that explains the stance difference. A diagnosis of where two models
+// differ, never applied to our results.
+json lever_fit(const std::vector<double>& ours, const std::vector<double>& theirs, const std::vector<Vec3>& force,
+               const Vec3& axis) {
+  std::vector<size_t> st;
+  for (size_t i = 0; i < ours.size(); ++i)
+    if (std::isfinite(ours[i]) && std::isfinite(theirs[i]) && force[i].allFinite() &&
+        force[i].norm() > kPlateThresholdN)
+      st.push_back(i);
+  if (st.size() < 8 || !(axis.norm() > 0.5))
+    return json{{"samples", st.size()}, {"about", "fewer than 8 stance samples or no hip axis: no fit"}};
+  const Vec3 e = axis.normalized();
+  const Vec3 u = e.unitOrthogonal(), v = e.cross(u);
+  Eigen::MatrixXd A(static_cast<Eigen::Index>(st.size()), 3);
+  Eigen::VectorXd y(static_cast<Eigen::Index>(st.size()));
+  for (size_t k = 0; k < st.size(); ++k) {
+    const auto r = static_cast<Eigen::Index>(k);
+    A.row(r) << force[st[k]].dot(u), force[st[k]].dot(v), 1.0;
+    y(r) = ours[st[k]] - theirs[st[k]];
+  }
+  const Eigen::Vector3d c = A.colPivHouseholderQr().solve(y);
+  const Eigen::VectorXd rest = y - A * c;
+  std::vector<double> corrected = ours;
+  for (size_t k = 0; k < st.size(); ++k) corrected[st[k]] -= (A.row(static_cast<Eigen::Index>(k)) * c)(0);
+  const Fit after = compare(corrected, theirs);
+  const double n = static_cast<double>(st.size());
+  const Vec3 lever = c(0) * u + c(1) * v, offset = e.cross(lever);
+  return {{"about", "stance difference (ours - reference) regressed on the same foot's ground force across the "
+                    "flexion axis (the hips' left-right direction): diff = lever . F + constant; offset = axis x "
+                    "lever, the joint-centre shift (ours relative to the reference's) that explains it; a "
+                    "diagnosis, not applied"},
+          {"samples", st.size()},
+          {"axis", {e.x(), e.y(), e.z()}},
+          {"lever_m", {lever.x(), lever.y(), lever.z()}},
+          {"offset_m", {offset.x(), offset.y(), offset.z()}},
+          {"offset_norm_m", offset.norm()},
+          {"constant_nm", c(2)},
+          {"stance_rms_difference_nm", std::sqrt(y.squaredNorm() / n)},
+          {"stance_rms_unexplained_nm", std::sqrt(rest.squaredNorm() / n)},
+          {"r_without_the_offset", after.r},
+          {"rmse_without_the_offset_nm", after.rmse}};
+}
+
 json compare_moments(const std::string& path, const std::vector<plumb_frame_result>& res,
                      const std::vector<double>& all_anat, size_t n,
                      const std::vector<std::pair<uint32_t, std::string>>& named, double mass_kg) {
@@ -381,6 +431,22 @@ json compare_moments(const std::string& path, const std::vector<plumb_frame_resu
   const Spec specs[] = {{"hip_l", "hip_flexion_l_moment", 1},  {"hip_r", "hip_flexion_r_moment", 1},
                         {"knee_l", "knee_angle_l_moment", -1}, {"knee_r", "knee_angle_r_moment", -1},
                         {"ankle_l", "ankle_angle_l_moment", 1}, {"ankle_r", "ankle_angle_r_moment", 1}};
+  // The hips' mean left-right direction over the compared frames.
+  int hip_l = -1, hip_r = -1;
+  for (const auto& [j, name] : named) {
+    if (name == "hip_l") hip_l = static_cast<int>(j);
+    if (name == "hip_r") hip_r = static_cast<int>(j);
+  }
+  Vec3 axis = Vec3::Zero();
+  if (hip_l >= 0 && hip_r >= 0)
+    for (size_t f : fr) {
+      const double* p = res[f].joint_position_m;
+      if (!p) break;
+      const Vec3 d = Vec3(p[3 * hip_l], p[3 * hip_l + 1], p[3 * hip_l + 2]) -
+                     Vec3(p[3 * hip_r], p[3 * hip_r + 1], p[3 * hip_r + 2]);
+      if (d.allFinite() && d.norm() > 0) axis += d.normalized();
+    }
+  if (!fr.empty()) axis /= static_cast<double>(fr.size());
   json joints;
   double w0 = 1e300, w1 = -1e300;
   for (const Spec& sp : specs) {
@@ -390,6 +456,8 @@ json compare_moments(const std::string& path, const std::vector<plumb_frame_resu
       if (name == sp.joint) joint = static_cast<int>(j);
     if (c < 0 || joint < 0) continue;
     std::vector<double> ours, theirs;
+    std::vector<Vec3> force;  // the same foot's ground reaction (file axes)
+    const bool left = sp.joint[std::strlen(sp.joint) - 1] == 'l';
     size_t k = 0;
     for (size_t row = 0; row < tt.size(); ++row) {
       const double tr = tt[row];
@@ -401,6 +469,9 @@ json compare_moments(const std::string& path, const std::vector<plumb_frame_resu
       const double ya = all_anat[a * 3 * n + 3 * joint], yb = all_anat[b * 3 * n + 3 * joint];
       ours.push_back(ya + u * (yb - ya));
       theirs.push_back(sp.sign * t.data[static_cast<size_t>(c)][row]);
+      const double* fa = left ? res[a].left_foot.force_n : res[a].right_foot.force_n;
+      const double* fb = left ? res[b].left_foot.force_n : res[b].right_foot.force_n;
+      force.emplace_back(fa[0] + u * (fb[0] - fa[0]), fa[1] + u * (fb[1] - fa[1]), fa[2] + u * (fb[2] - fa[2]));
       w0 = std::min(w0, tr);
       w1 = std::max(w1, tr);
     }
@@ -416,7 +487,8 @@ json compare_moments(const std::string& path, const std::vector<plumb_frame_resu
                         {"rmse_nm_per_kg", mass_kg > 0 ? fit.rmse / mass_kg : std::nan("")},
                         {"peak_ours_nm", peaks(ours)},
                         {"peak_theirs_nm", peaks(theirs)},
-                        {"samples", fit.n}};
+                        {"samples", fit.n},
+                        {"stance_lever_fit", lever_fit(ours, theirs, force, axis)}};
   }
   if (joints.is_null())
     throw InputError(path, 0,

@@ -128,6 +128,35 @@ TEST(MeasuredMode, Subject01FlexionMomentsAgainstOpenSim) {
   EXPECT_EQ(m["joints"]["knee_r"]["opensim_sign"].get<double>(), -1.0);
 }
 
+TEST(MeasuredMode, Subject01HipDifferenceIsAJointCentreOffset) {
+  // comparison.json: moments.joints.*.stance_lever_fit. The stance difference
+  // of the hips against OpenSim, regressed on the foot's ground force, is a
+  // hip centre offset: ours (Harrington et al. 2007) 40.5 / 37.3 mm anterior
+  // of OpenSim's (left / right), which explains 75 % of the stance RMS
+  // difference (17.8 -> 4.5, 17.0 -> 4.9 N·m) and leaves r 0.936 / 0.949.
+  // The independent prediction (docs/validation.md): Harrington's equations
+  // on the Gait23xx model's own pelvis markers put the hip 53.1 mm behind
+  // mid-ASIS, the generic model 90.7 mm: 38 mm, before scaling.
+  const json c = read_json(measured_dir() + "/comparison.json");
+  const json& j = c["moments"]["joints"];
+  for (const char* hip : {"hip_l", "hip_r"}) {
+    const json& f = j[hip]["stance_lever_fit"];
+    ASSERT_TRUE(f.contains("offset_m")) << hip << ": " << f.dump();
+    EXPECT_GE(f["samples"].get<int>(), 40) << hip;
+    // Along the walking direction (file X): forward, 38 mm predicted, +-15 mm.
+    EXPECT_NEAR(f["offset_m"][0].get<double>(), 0.038, 0.015) << hip;
+    // It is the bulk of the difference, and without it the hip is at target.
+    EXPECT_LE(f["stance_rms_unexplained_nm"].get<double>(), 0.35 * f["stance_rms_difference_nm"].get<double>())
+        << hip;
+    EXPECT_GE(f["r_without_the_offset"].get<double>(), 0.92) << hip;
+    // The axis is the hips' left-right direction: file Z (Y up, X forward).
+    EXPECT_GT(std::abs(f["axis"][2].get<double>()), 0.99) << hip;
+  }
+  // The ankles agree with OpenSim: no offset worth the name (21 / 6 mm).
+  for (const char* ankle : {"ankle_l", "ankle_r"})
+    EXPECT_LT(j[ankle]["stance_lever_fit"]["offset_norm_m"].get<double>(), 0.03) << ankle;
+}
+
 TEST(MeasuredMode, Subject01RootResidualInTheSummary) {
   // Whole trial (151 frames): force RMS 28.0 N, peak 136.0 N (at the first
   // frame, the filters' edge); moment RMS 21.5 N·m, peak 56.2 N·m. In the
