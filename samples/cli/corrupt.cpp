@@ -154,6 +154,21 @@ void add_noise(Motion* m, double sigma_m, uint64_t seed) {
 // Frame-by-frame blend of a (weight 1 - w) and b (weight w), b's horizontal
 // root moved so that it starts where a starts. Frame f of b is taken at a's
 // time f / rate_a (b resampled when its rate differs).
+// Slerp from a to b along the arc their signs give (the longer one when
+// a . b < 0), unlike Eigen's slerp, which always takes the shorter.
+Quat slerp_along(const Quat& a, const Quat& b, double w) {
+  const double d = std::clamp(a.coeffs().dot(b.coeffs()), -1.0, 1.0);
+  const double theta = std::acos(d);
+  const double s = std::sin(theta);
+  Quat q;
+  if (s < 1e-9) {
+    q.coeffs() = (1 - w) * a.coeffs() + w * b.coeffs();
+  } else {
+    q.coeffs() = std::sin((1 - w) * theta) / s * a.coeffs() + std::sin(w * theta) / s * b.coeffs();
+  }
+  return q.normalized();
+}
+
 Motion blend(const Motion& a, const Motion& b, size_t b_first_frame, double w) {
   Motion out = a;
   plumb_io::Clip& o = out.clip;
@@ -179,15 +194,25 @@ Motion blend(const Motion& a, const Motion& b, size_t b_first_frame, double w) {
   o.root_translation.resize(frames);
   o.rotations.resize(frames * n);
   if (!o.translations.empty()) o.translations.resize(frames * n);
+  std::vector<Quat> prev_rel(n, Quat::Identity());
   for (size_t f = 0; f < frames; ++f) {
     Vec3 root_b;
     sample(cb, double(b_first_frame) + double(f) * rb / ra, &root_b, qb.data(), tb.data());
     o.times_s[f] = ca.times_s[f];
     o.root_translation[f] = (1 - w) * ca.root_translation[f] + w * (root_b * scale + align);
     for (size_t j = 0; j < n; ++j) {
-      Quat qa = ca.rotations[f * n + j];
-      if (qa.dot(qb[j]) < 0) qa.coeffs() = -qa.coeffs();  // shortest arc
-      o.rotations[f * n + j] = qa.slerp(w, qb[j]).normalized();
+      const Quat& qa = ca.rotations[f * n + j];
+      // The arc from a to b: the shortest on the first frame, then the one
+      // continuous in time (the sign of b's quaternion that keeps a^-1 b
+      // closest to the previous frame's). The shortest arc per frame flips
+      // when a and b turn more than 180 deg apart (cmu_01_01_hops turns
+      // around: its root at t and t + N/2 differ by 177-180 deg at
+      // 1.4-1.7 s), which would make the blend spin 180 deg in one frame.
+      Quat qbj = qb[j];
+      const Quat rel = qa.conjugate() * qbj;
+      if (f == 0 ? qa.dot(qbj) < 0 : rel.coeffs().dot(prev_rel[j].coeffs()) < 0) qbj.coeffs() = -qbj.coeffs();
+      prev_rel[j] = qa.conjugate() * qbj;
+      o.rotations[f * n + j] = slerp_along(qa, qbj, w);
       if (!o.translations.empty() && !cb.translations.empty())
         o.translations[f * n + j] = (1 - w) * ca.translations[f * n + j] + w * tb[j] * scale;
     }

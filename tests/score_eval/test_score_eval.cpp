@@ -130,6 +130,33 @@ TEST(Corrupt, OutOfPhaseBlendsWithTheClipShiftedByHalf) {
   EXPECT_LT(o.clip.rotations[10 * nj + j].angularDistance(expect), 1e-6);
 }
 
+TEST(Corrupt, OutOfPhaseBlendTurnsNoFasterThanItsSources) {
+  // cmu_01_01_hops turns around: its root at t and t + N/2 are 177-180 deg
+  // apart at 1.4-1.7 s. Blending along the shortest arc of each frame would
+  // flip between the two arcs there (the body spinning 180 deg in one
+  // frame); the blend's arc is continuous in time, so each joint turns from
+  // one frame to the next by at most what its two sources turn together
+  // (triangle inequality, with the arc's half-angle kept near 90 deg).
+  const std::string path = std::string(PLUMB_TEST_DATA_DIR) + "/bvh/cmu_01_01_hops.bvh";
+  const Motion src = plumb_cli::trim_motion(plumb_io::read_bvh(path), 0.0, 30.0);
+  plumb_cli::CorruptionSpec s;
+  s.kind = "out_of_phase";
+  const Motion o = plumb_cli::corrupt_motion(src, s);
+  const size_t n = src.clip.joint_count, half = src.clip.frame_count() / 2;
+  ASSERT_GT(o.clip.frame_count(), 200u);
+  double worst_excess = -1e9, root_ab = 0;
+  for (size_t f = 0; f + 1 < o.clip.frame_count(); ++f)
+    for (size_t j = 0; j < n; ++j) {
+      auto q = [&](const Motion& m, size_t frame) { return m.clip.rotations[frame * n + j]; };
+      const double blend = q(o, f).angularDistance(q(o, f + 1));
+      const double sources = q(src, f).angularDistance(q(src, f + 1)) + q(src, f + half).angularDistance(q(src, f + half + 1));
+      worst_excess = std::max(worst_excess, blend - sources);
+      if (j == 0) root_ab = std::max(root_ab, q(src, f).angularDistance(q(src, f + half)));
+    }
+  EXPECT_GT(root_ab, 3.05);  // the fixture: the sources' roots nearly opposite somewhere (> 175 deg)
+  EXPECT_LE(worst_excess, 1e-9);
+}
+
 TEST(Corrupt, OutOfPhaseWithOtherConvertsUnitsAndResamples) {
   // The walk blended with its own copy in metres is the walk: rotations are
   // the same, roots the same once converted (CMU units vs m) and aligned.
@@ -220,12 +247,15 @@ constexpr double kAucReached = 0.98;  // measured 0.984
 // Clips (of 4) on which the kind is judged implausible and blamed as
 // expected. Measured: float, sink, fast, jitter, teleport 4; slide 3 (boxing:
 // the boxer barely moves, so scaling the root's displacement slides the feet
-// little; blamed on unexplained_wrench); out_of_phase 2 (the walks; the hops'
-// half-cycle blend is blamed on kinematic_noise, boxing's near-static stance
-// blended with itself scores 0.875).
+// little, 189 mm per 0.5 s at most, under the 195 mm threshold; blamed on
+// unexplained_wrench: its 1.5x horizontal accelerations leave the friction
+// cone first); out_of_phase 3 (boxing's near-static stance blended with
+// itself scores 0.875, docs/corrupt.md; the hops' blend, once blamed on
+// kinematic_noise, spun 180 deg in one frame where the generator's
+// shortest arc flipped: the arc is now continuous in time).
 const std::map<std::string, int> kBlamesReached = {{"float", 4},    {"sink", 4},  {"fast", 4},
                                                    {"teleport", 4}, {"jitter", 4}, {"slide", 3},
-                                                   {"out_of_phase", 2}};
+                                                   {"out_of_phase", 3}};
 constexpr int kMildPlausibleReached = 12;  // of 12: measured 12
 
 // The benchmark. One test (ctest runs each test in its own process; the
