@@ -259,8 +259,8 @@ const std::vector<CorruptionKind>& corruption_kinds() {
        "the root jumps by X m along the first horizontal axis at the middle frame and stays there"},
       {"out_of_phase", 0.5, "weight", false, "foot_skating|floating|unexplained_wrench",
        "frame f blended with frame f + N/2 of the same clip (or frame f of --other), weight X on the second: "
-       "slerp per joint, lerp of the root (the second clip's start moved horizontally onto the first's); N - N/2 "
-       "frames"},
+       "slerp per joint (along the arc continuous in time), lerp of the root (the second clip's start moved "
+       "horizontally onto the first's); N - N/2 frames"},
       {"timewarp", 0.05, "fraction", true, "",
        "smooth time warp: playback speed 1 + X sin(2 pi t / T), T about 2 s (a whole number of cycles over the "
        "clip, so the duration is kept); poses interpolated"},
