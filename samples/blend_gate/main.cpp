@@ -7,8 +7,9 @@
 //              [--trace] [--plugin P]
 //
 // Every frame: the target weight w of B comes from the schedule; the
-// candidate blend (slerp per joint, lerp of the root, B's start moved
-// horizontally onto A's) is probed. If its frame score is below the gate's
+// candidate blend (slerp per joint along the arc continuous in time; the
+// root's height blended, its horizontal motion integrated from the blended
+// displacements, B's start moved horizontally onto A's) is probed. If its frame score is below the gate's
 // threshold, a line search (bisection with probe, which leaves the validator
 // untouched) finds the largest weight that passes; that pose is stepped and
 // written. Weights change by at most --max-rate per second (a jump in weight
@@ -16,7 +17,9 @@
 // when nothing there passes the weight goes down as fast as allowed. A alone
 // runs through its own validator too: each cut says on how many of its
 // frames the base clip itself is below the gate. Hysteresis: after a cut the threshold is --high until a frame passes at
-// its target weight, else --low. Each run of cut frames is printed with the
+// its target weight, else --low. In flight (as the validator judges the
+// last stepped frame) the weight is held and nothing is cut: a changing
+// weight cannot keep a flight ballistic. Each run of cut frames is printed with the
 // criterion that failed at the target weight, its value and threshold.
 //
 // Bad input: one line on stderr, exit code 2.
@@ -157,6 +160,21 @@ double ground_height_m(const plumb::Library& lib, const plumb::Model& model, con
   return sum.ground_height_m;
 }
 
+// Slerp from a to b along the arc their signs give (the longer one when
+// a . b < 0; Eigen's slerp always takes the shorter).
+Quat slerp_along(const Quat& a, const Quat& b, double w) {
+  const double d = std::clamp(a.coeffs().dot(b.coeffs()), -1.0, 1.0);
+  const double theta = std::acos(d);
+  const double s = std::sin(theta);
+  Quat q;
+  if (s < 1e-9) {
+    q.coeffs() = (1 - w) * a.coeffs() + w * b.coeffs();
+  } else {
+    q.coeffs() = std::sin((1 - w) * theta) / s * a.coeffs() + std::sin(w * theta) / s * b.coeffs();
+  }
+  return q.normalized();
+}
+
 double schedule(const Args& a, double t, double duration) {
   const double x = duration > 0 ? std::clamp(t / duration, 0.0, 1.0) : 0;
   if (a.schedule == "constant") return a.weight;
@@ -226,14 +244,38 @@ int run(const Args& args) {
   oc.rotations.resize(frames * n);
   if (!oc.translations.empty()) oc.translations.resize(frames * n);
   plumb_io::PoseBuffer pose(n);
+  // B's rotation of each joint with the sign that keeps the arc from A's
+  // continuous in time (the shortest arc of each frame flips where the two
+  // turn more than 180 deg apart: the blend would spin 180 deg in a frame).
+  std::vector<Quat> qb_arc(frames * n);
+  {
+    std::vector<Quat> prev_rel(n, Quat::Identity());
+    for (size_t f = 0; f < frames; ++f)
+      for (size_t j = 0; j < n; ++j) {
+        const Quat& qa = a.clip.rotations[f * n + j];
+        Quat qb = rb.rot[f * n + j];
+        const Quat rel = qa.conjugate() * qb;
+        if (f == 0 ? qa.dot(qb) < 0 : rel.coeffs().dot(prev_rel[j].coeffs()) < 0) qb.coeffs() = -qb.coeffs();
+        prev_rel[j] = qa.conjugate() * qb;
+        qb_arc[f * n + j] = qb;
+      }
+  }
   auto put = [&](size_t f, double w) {  // candidate at weight w into frame f
-    oc.root_translation[f] = (1 - w) * a.clip.root_translation[f] + w * rb.root[f];
-    for (size_t j = 0; j < n; ++j) {
-      Quat qa = a.clip.rotations[f * n + j];
-      const Quat& qb = rb.rot[f * n + j];
-      if (qa.dot(qb) < 0) qa.coeffs() = -qa.coeffs();
-      oc.rotations[f * n + j] = qa.slerp(w, qb).normalized();
+    // The root: its height blended, its horizontal motion integrated from
+    // the blended displacements (blending horizontal positions would move
+    // the root by the change of weight times the distance between A's and
+    // B's roots, metres apart after a few seconds: every change of the
+    // weight's rate would be a jump in the root's velocity).
+    const Vec3 pa = a.clip.root_translation[f], pb = rb.root[f];
+    Vec3 r = (1 - w) * pa + w * pb;
+    if (f > 0) {
+      const Vec3 step = (1 - w) * (pa - a.clip.root_translation[f - 1]) + w * (pb - rb.root[f - 1]);
+      for (int d = 0; d < 3; ++d)
+        if (d != up) r[d] = oc.root_translation[f - 1][d] + step[d];
     }
+    oc.root_translation[f] = r;
+    for (size_t j = 0; j < n; ++j)
+      oc.rotations[f * n + j] = slerp_along(a.clip.rotations[f * n + j], qb_arc[f * n + j], w);
   };
   auto probe = [&](size_t f, double w) {
     put(f, w);
@@ -260,6 +302,15 @@ int run(const Args& args) {
   }
   const double max_step = args.max_rate / rate_of(a.clip);  // weight change per frame
   bool strict = false;  // hysteresis state
+  bool airborne = false;  // the last stepped frame had no contact (flight)
+  struct Held {           // a run of flight frames whose weight was held
+    size_t first, last;
+    double weight, worst_score;
+    plumb_criterion criterion;
+  };
+  std::vector<Held> held_runs;
+  bool in_held = false;
+  size_t held_frames = 0;
   std::vector<Cut> cuts;
   Cut cur;
   bool in_cut = false;
@@ -277,9 +328,16 @@ int run(const Args& args) {
     const double hi = std::clamp(target, lo, prev + max_step);
     double w = hi;
     bool cut = false;
+    // In flight nothing the body does changes its CoM acceleration (g), but
+    // a changing weight would (by w'' (c_B - c_A) + 2 w' (c_B' - c_A')): a
+    // cut in flight makes the flight less ballistic, never more. So while
+    // the validator judges the last stepped frame as a flight, the weight
+    // is held and nothing is cut.
+    const bool held = !args.no_gate && airborne;
+    if (held) w = prev;
     plumb_criterion why = -1;
     double why_score = 0, why_value = 0, why_threshold = 0;
-    if (!args.no_gate) {
+    if (!args.no_gate && !airborne) {
       const double s = probe(f, hi);
       if (!passes(s, gate)) {
         cut = true;
@@ -305,10 +363,35 @@ int run(const Args& args) {
     accepted_w[f] = w;
     if (v.step(pose.set(oc, f), res.get()) != PLUMB_OK)
       throw plumb_io::InputError(args.a, 0, std::string("step: ") + v.last_error());
+    {
+      // A flight as the validator judges it: unexplained_wrench judged
+      // against its flight threshold (every foot point 10 cm clear of the
+      // ground, docs/score.md). Not the contact states: with A's ground the
+      // real-time detector reports no foot contact on 207 of the walk's
+      // own 839 frames, never in flight.
+      const plumb_criterion_score& uw = res->criteria[PLUMB_CRITERION_UNEXPLAINED_WRENCH];
+      airborne = (res->valid & PLUMB_VALID_SCORE) && uw.assessable &&
+                 uw.threshold != info[PLUMB_CRITERION_UNEXPLAINED_WRENCH].threshold;
+    }
     if (args.trace) {
       const plumb_criterion c = res->worst_criterion;
-      std::printf("frame %zu t %.3f target %.3f accepted %.3f%s score %.3f (%s)\n", f, oc.times_s[f], target, w,
-                  base_fails ? " (A alone fails)" : "", res->score, c >= 0 && c < PLUMB_CRITERION_COUNT ? info[c].name : "-");
+      std::printf("frame %zu t %.3f target %.3f accepted %.3f%s score %.3f (%s)%s\n", f, oc.times_s[f], target, w,
+                  base_fails ? " (A alone fails)" : "", res->score, c >= 0 && c < PLUMB_CRITERION_COUNT ? info[c].name : "-",
+                  airborne ? " flight" : "");
+    }
+    if (held) {
+      if (!in_held) held_runs.push_back(Held{f, f, w, 2.0, -1});
+      in_held = true;
+      Held& h = held_runs.back();
+      h.last = f;
+      h.weight = w;
+      ++held_frames;
+      if (res->score < h.worst_score) {
+        h.worst_score = res->score;
+        h.criterion = res->worst_criterion;
+      }
+    } else {
+      in_held = false;
     }
     strict = cut;
     if (cut) {
@@ -353,11 +436,19 @@ int run(const Args& args) {
                 c.worst_score, c.gate, named ? info[c.criterion].name : "none", c.value,
                 named ? info[c.criterion].unit : "", c.threshold, named ? info[c.criterion].unit : "");
   }
+  for (const Held& h : held_runs) {
+    if (!(h.worst_score < args.low)) continue;
+    const bool named = h.criterion >= 0 && h.criterion < PLUMB_CRITERION_COUNT;
+    std::printf("held in flight frames %zu-%zu (%.3f-%.3f s): weight held at %.2f (in flight a changing weight "
+                "cannot stay ballistic, nothing is cut); lowest frame score %.3f, criterion %s\n",
+                h.first, h.last, oc.times_s[h.first], oc.times_s[h.last], h.weight, h.worst_score,
+                named ? info[h.criterion].name : "none");
+  }
   plumb_clip_score cs{};
   cs.struct_size = sizeof cs;
   lib.core().validator_get_clip_score(v.get(), &cs);
-  std::printf("%s: %zu of %zu frames cut in %zu runs (A alone is below the gate on %zu frames);", kLine, cut_frames,
-              frames, cuts.size(), a_failing);
+  std::printf("%s: %zu of %zu frames cut in %zu runs, %zu held in flight (A alone is below the gate on %zu frames);",
+              kLine, cut_frames, frames, cuts.size(), held_frames, a_failing);
   for (const auto& [name, count] : by_criterion) std::printf(" %s %zu", name.c_str(), count);
   std::printf("; accepted motion clip score %.3f\n", cs.score);
 

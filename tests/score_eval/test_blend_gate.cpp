@@ -82,18 +82,23 @@ TEST(BlendGate, WalkAndHopsRejectionsNamedAndOutputReadsBack) {
   EXPECT_DOUBLE_EQ(g.clip.rate_hz, 120.0);
 
   // The gate cuts where the real-time score says the blend fails, not
-  // everywhere: measured 70 of 839 frames in 4 runs (the walk alone fails 8).
+  // everywhere: measured 6 of 839 frames in 3 runs (the walk alone fails 8),
+  // and holds the weight through the hops' flights (90 frames in 3 runs).
   ASSERT_TRUE(std::regex_search(report, m, std::regex("([0-9]+) of ([0-9]+) frames cut"))) << report;
   const int cut = std::stoi(m[1].str()), total = std::stoi(m[2].str());
   EXPECT_GT(cut, 0);
   EXPECT_LT(cut, total / 4);
+  EXPECT_TRUE(std::regex_search(report, std::regex("held in flight frames [0-9]+-[0-9]+ .* weight held at [0-9.]+")))
+      << report;
   // Offline (plumb validate, zero-phase filters, ballistic flights) the
-  // gated motion is not better yet: measured mean frame score 0.788 gated vs
-  // 0.836 plain, both clips 0 at 1.87-2.11 s on unexplained_wrench. The
-  // real-time score the gate optimises and the offline one differ (issue 6
-  // note); printed, not asserted.
+  // gated motion scores better than the plain blend: measured mean frame
+  // score 0.856 gated vs 0.839 plain (before the weight was held in flight:
+  // 0.788 vs 0.836, the cuts in flight made the hops' flights less
+  // ballistic; docs/score.md). Both clips are 0 at 1.86-2.10 s on
+  // unexplained_wrench: a blend of the walk's stance and a hop's flight.
   const double sg = mean_frame_score(gated, dir + "/gated"), sp = mean_frame_score(plain, dir + "/plain");
   std::printf("mean offline frame score: gated %.3f, plain blend %.3f\n", sg, sp);
+  EXPECT_GT(sg, sp + 0.01);
 }
 
 TEST(BlendGate, BadInputIsOneLineExitTwo) {
