@@ -2,7 +2,9 @@
 // host's conventions in, per-frame results in the host's axes (SI) out.
 #include "analysis_api.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <string>
 
@@ -131,9 +133,27 @@ plumb_status analysis_create(const plumb_model* model, const plumb_analysis_info
   plumb_analysis_info defaults{};
   defaults.struct_size = sizeof defaults;
   if (!info) info = &defaults;
-  if (info->struct_size < sizeof(plumb_analysis_info) || clip->struct_size < sizeof(plumb_clip_desc)) {
-    say(error, "analysis_create: info or clip struct_size is too small");
+  // plumb_clip_desc grew (flags, loop_period_s appended): a host built
+  // against the older header passes the struct up to `excluded`; what it
+  // does not pass reads as zero (no flags).
+  constexpr size_t kClipDescV1 = offsetof(plumb_clip_desc, flags);
+  if (info->struct_size < sizeof(plumb_analysis_info) || clip->struct_size < kClipDescV1) {
+    say(error, "analysis_create: info or clip struct_size is too small (clip: at least " +
+                   std::to_string(kClipDescV1) + " bytes, given " + std::to_string(clip->struct_size) + ")");
     return PLUMB_ERROR_STRUCT_SIZE;
+  }
+  plumb_clip_desc clip_copy{};
+  std::memcpy(&clip_copy, clip, std::min<size_t>(clip->struct_size, sizeof clip_copy));
+  clip_copy.struct_size = sizeof clip_copy;
+  clip = &clip_copy;
+  if (clip->flags & ~static_cast<uint32_t>(PLUMB_CLIP_LOOP)) {
+    say(error, "analysis_create: clip flags " + std::to_string(clip->flags) +
+                   " has bits that are not PLUMB_CLIP_* flags (only PLUMB_CLIP_LOOP = 1 is defined)");
+    return PLUMB_ERROR_INVALID_ARGUMENT;
+  }
+  if (clip->loop_period_s != 0 && !(clip->flags & PLUMB_CLIP_LOOP)) {
+    say(error, "analysis_create: loop_period_s is only used with PLUMB_CLIP_LOOP");
+    return PLUMB_ERROR_INVALID_ARGUMENT;
   }
   const plumb::Model& m = *model->model;
   const size_t n = m.joint_count();
@@ -151,6 +171,8 @@ plumb_status analysis_create(const plumb_model* model, const plumb_analysis_info
     in.local.resize(frames * n);
     if (clip->translations) in.offsets_m.resize(frames * n);
     if (clip->excluded) in.excluded.assign(clip->excluded, clip->excluded + frames);
+    in.loop = (clip->flags & PLUMB_CLIP_LOOP) != 0;
+    in.loop_period_s = clip->loop_period_s;
     for (size_t f = 0; f < frames; ++f) {
       if (!std::isfinite(in.time_s[f]) || (f > 0 && !(in.time_s[f] > in.time_s[f - 1]))) {
         say(error, "analysis_create: frame " + std::to_string(f) + ": time is not finite or not after the previous frame");

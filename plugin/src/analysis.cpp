@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 
@@ -11,6 +12,7 @@
 #include "filter.h"
 #include "kinematics.h"
 #include "motion_state.h"
+#include "periodic.h"
 #include "rotation_filter.h"
 
 namespace plumb {
@@ -197,6 +199,43 @@ bool analyse_clip(const Model& model, const ClipInput& clip, const AnalysisOptio
   a.cutoff_hz = opt.cutoff_hz;
   a.filter_kind = "butterworth-2 zero-phase (filtfilt, Winter-corrected cut-off)";
 
+  // Looping clip: the m included frames are one period; the frame after
+  // the last is the first, displaced by the root's travel per cycle.
+  Vec3 delta = Vec3::Zero();
+  if (clip.loop) {
+    const double period = static_cast<double>(m) * dt;
+    if (clip.loop_period_s != 0 &&
+        (!std::isfinite(clip.loop_period_s) || std::fabs(clip.loop_period_s - period) > 0.1 * dt)) {
+      *error = "loop_period_s " + std::to_string(clip.loop_period_s) + " s does not match the " +
+               std::to_string(m) + " included frames x the frame step " + std::to_string(dt) + " s = " +
+               std::to_string(period) + " s: the included frames must be exactly one period (mark a "
+               "duplicate of the first pose at the end as excluded; give 0 to use the frames)";
+      return false;
+    }
+    std::vector<Vec3> root(clip.root_m.begin() + static_cast<std::ptrdiff_t>(first),
+                           clip.root_m.begin() + static_cast<std::ptrdiff_t>(last + 1));
+    delta = cycle_displacement(root, &a.loop_root_motion);
+    a.loop = true;
+    a.loop_period_s = period;
+    a.loop_displacement_m = delta;
+    a.filter_kind = a.loop_root_motion ? "butterworth-2 zero-phase, periodic (loop, root motion)"
+                                       : "butterworth-2 zero-phase, periodic (loop, in place)";
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "looping clip: %zu frames = one period of %.4f s; %s (root travel per cycle %.3f m)", m, period,
+                  a.loop_root_motion ? "root motion" : "in place", delta.norm());
+    a.notes.push_back(buf);
+  }
+  auto smooth_points = [&](const std::vector<Vec3>& x, std::vector<Vec3>* p, std::vector<Vec3>* v,
+                           std::vector<Vec3>* acc) {
+    return clip.loop ? smooth_points_periodic(x, delta, a.rate_hz, opt.cutoff_hz, p, v, acc)
+                     : smooth_points_offline(x, a.rate_hz, opt.cutoff_hz, p, v, acc);
+  };
+  auto smooth_rotations = [&](const std::vector<Quat>& q, std::vector<Vec3>* w, std::vector<Vec3>* wd) {
+    return clip.loop ? smooth_rotations_periodic(q, a.rate_hz, opt.cutoff_hz, nullptr, w, wd)
+                     : smooth_rotations_offline(q, a.rate_hz, opt.cutoff_hz, nullptr, w, wd);
+  };
+
   // Raw forward kinematics of every frame.
   a.position_m.resize(frames * n);
   a.orientation.resize(frames * n);
@@ -215,7 +254,7 @@ bool analyse_clip(const Model& model, const ClipInput& clip, const AnalysisOptio
       const size_t f = first + i;
       traj[i] = a.position_m[f * n + j] + a.orientation[f * n + j] * model.segment_com_local_m[k];
     }
-    if (!smooth_points_offline(traj, a.rate_hz, opt.cutoff_hz, &seg_pos[k], &seg_vel[k], &seg_acc[k])) {
+    if (!smooth_points(traj, &seg_pos[k], &seg_vel[k], &seg_acc[k])) {
       *error = "segment " + model.segment_names[k] + ": its trajectory could not be filtered (non-finite values?)";
       return false;
     }
@@ -227,8 +266,7 @@ bool analyse_clip(const Model& model, const ClipInput& clip, const AnalysisOptio
       qtraj[i] = a.orientation[(first + i) * n + j];
       traj[i] = a.position_m[(first + i) * n + j];
     }
-    if (!smooth_rotations_offline(qtraj, a.rate_hz, opt.cutoff_hz, nullptr, &omega[j], &omega_dot[j]) ||
-        !smooth_points_offline(traj, a.rate_hz, opt.cutoff_hz, nullptr, &jvel[j], nullptr)) {
+    if (!smooth_rotations(qtraj, &omega[j], &omega_dot[j]) || !smooth_points(traj, nullptr, &jvel[j], nullptr)) {
       *error = "joint '" + model.skeleton.names[j] + "': its motion could not be filtered";
       return false;
     }
@@ -277,7 +315,7 @@ bool analyse_clip(const Model& model, const ClipInput& clip, const AnalysisOptio
     co.ground.point = opt.ground.point_m;
     co.ground.normal = opt.ground.normal;
   }
-  a.contacts = detect_contacts(cm, ct, co);
+  a.contacts = clip.loop ? detect_contacts_periodic(cm, ct, co, a.loop_period_s, delta) : detect_contacts(cm, ct, co);
   if (!a.contacts.ok) {
     *error = "stance phases: " + a.contacts.error;
     return false;

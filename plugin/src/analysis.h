@@ -33,6 +33,9 @@ struct ClipInput {
   std::vector<Quat> local;         // [frames * n] internal
   std::vector<Vec3> offsets_m;     // [frames * n] or empty
   std::vector<uint8_t> excluded;   // [frames] or empty
+  // PLUMB_CLIP_LOOP: the included frames are one period (periodic.h).
+  bool loop = false;
+  double loop_period_s = 0;        // 0 = included frames x frame step; else checked against it
 };
 
 struct MeasuredInput {             // resampled onto the clip's frames, internal frame
@@ -111,6 +114,13 @@ struct Analysis {
   bool measured_used = false;
   std::vector<std::string> notes;
   RealtimeRecord realtime;         // PLUMB_ANALYSIS_REALTIME only
+  // Looping clip (ClipInput::loop): filters, derivatives and stance phases
+  // wrapped around the seam; the root unwrapped by loop_displacement_m per
+  // cycle (0: in place; periodic.h cycle_displacement says which).
+  bool loop = false;
+  bool loop_root_motion = false;
+  double loop_period_s = 0;
+  Vec3 loop_displacement_m{0, 0, 0};  // internal
 };
 
 // Real-time mode: the clip (host conventions, as a host would step it) run

@@ -74,6 +74,7 @@
 #include <limits>
 
 #include "contact.h"
+#include "periodic.h"
 
 namespace plumb {
 
@@ -537,6 +538,85 @@ ContactResult detect_contacts(const ContactModel& cm, const ClipTrajectories& c,
   // 7. Beyond the feet.
   if (opt.body_contacts && c.body_count) body_contacts(cm, c, g, belt, r.confirm_frames, &r);
   r.ok = true;
+  return r;
+}
+
+// Looping clips (periodic.h): the stance detection run over three copies of
+// the cycle (the one before, shifted by -delta and -period, the cycle, the
+// one after), the middle copy kept. Every threshold (ground, resting levels,
+// the method's noise floor) is then a percentile of the periodic signal
+// (three copies have the distribution of one), the speeds at the seam are
+// central differences across it, and the state machines enter the cycle
+// with the state the end of the cycle left: a stance starting in the last
+// frames continues at frame 0 and is one stance (its heel strike near the
+// end, its toe off near the start; no event at the seam itself).
+ContactResult detect_contacts_periodic(const ContactModel& cm, const ClipTrajectories& c,
+                                       const ContactOptions& opt, double period_s, const Vec3& delta) {
+  ContactResult r;
+  if (!check_input(cm, c, &r.error)) return r;
+  const size_t n = c.frames();
+  if (!(period_s > c.time_s[n - 1] - c.time_s[0]) || !std::isfinite(period_s) || !delta.allFinite()) {
+    r.error = "contacts: the period of a looping clip must be longer than its frames' time span";
+    return r;
+  }
+  ClipTrajectories x;
+  x.first_frame = 0;
+  x.body_count = c.body_count;
+  const bool legs[2] = {c.hip[0].size() == n && c.knee[0].size() == n, c.hip[1].size() == n && c.knee[1].size() == n};
+  const bool pelvis = c.pelvis.size() == n;
+  for (int q = -1; q <= 1; ++q) {
+    const Vec3 shift = static_cast<double>(q) * delta;
+    for (size_t i = 0; i < n; ++i) {
+      x.time_s.push_back(c.time_s[i] + q * period_s);
+      for (int f = 0; f < 2; ++f) {
+        FootWorld w = c.feet[f][i];
+        for (FootPoint p : {FootPoint::kHeel, FootPoint::kToe, FootPoint::kAnkle})
+          if (cm.foot[f].has(p)) w.at(p) += shift;  // absent points stay zero
+        x.feet[f].push_back(w);
+        if (legs[f]) {
+          x.hip[f].push_back(c.hip[f][i] + shift);
+          x.knee[f].push_back(c.knee[f][i] + shift);
+        }
+      }
+      if (pelvis) x.pelvis.push_back(c.pelvis[i] + shift);
+      for (size_t k = 0; k < 2 * c.body_count; ++k) x.body.push_back(c.body[i * 2 * c.body_count + k] + shift);
+    }
+  }
+  ContactResult e = detect_contacts(cm, x, opt);
+  if (!e.ok) return e;
+  r = e;
+  for (int f = 0; f < 2; ++f) r.contact[f].assign(e.contact[f].begin() + static_cast<std::ptrdiff_t>(n),
+                                                 e.contact[f].begin() + static_cast<std::ptrdiff_t>(2 * n));
+  r.events.clear();
+  for (GaitEvent ev : e.events) {
+    if (ev.frame < static_cast<int64_t>(n) || ev.frame >= static_cast<int64_t>(2 * n)) continue;
+    const size_t i = static_cast<size_t>(ev.frame) - n;
+    ev.frame = c.first_frame + static_cast<int64_t>(i);
+    ev.time_s = c.time_s[i];
+    r.events.push_back(ev);
+  }
+  const size_t m = c.body_count;
+  r.body_state.assign(e.body_state.begin() + static_cast<std::ptrdiff_t>(n * m),
+                      e.body_state.begin() + static_cast<std::ptrdiff_t>(2 * n * m));
+  // One interval per contact of the cycle, from the frame it starts; one
+  // that runs over the seam ends past the cycle's last frame (its frames
+  // continue at frame 0: last_frame - first_frame + 1 frames, modulo n).
+  r.body_contacts.clear();
+  for (BodyContactInterval iv : e.body_contacts) {
+    const int64_t a = iv.first_frame, b = iv.last_frame, lo = static_cast<int64_t>(n), hi = static_cast<int64_t>(2 * n);
+    if (a < lo && b >= hi - 1) {  // the whole cycle
+      iv.first_frame = c.first_frame;
+      iv.last_frame = c.first_frame + lo - 1;
+    } else if (a >= lo && a < hi) {
+      iv.first_frame = c.first_frame + (a - lo);
+      iv.last_frame = c.first_frame + std::min(b - lo, (a - lo) + lo - 1);  // at most one cycle long
+    } else {
+      continue;
+    }
+    r.body_contacts.push_back(iv);
+  }
+  r.notes.push_back("looping clip: stance phases over the periodic signal (three copies of the cycle, the middle "
+                    "one kept; contacts may run over the seam)");
   return r;
 }
 

@@ -25,3 +25,18 @@ target_compile_definitions(test_body_contacts PRIVATE PLUMB_PLUGIN_PATH="$<TARGE
                            PLUMB_TEST_DATA_DIR="${PLUMB_TEST_DATA_DIR}")
 add_dependencies(test_body_contacts plumb)
 gtest_discover_tests(test_body_contacts DISCOVERY_TIMEOUT 60)
+
+# Looping clips (PLUMB_CLIP_LOOP): the periodic filters (plumb_core) and the
+# analysis through the ABI, synthetic cycles and CesiumMan.glb.
+add_executable(test_loop_filter test_loop_filter.cpp)
+target_link_libraries(test_loop_filter PRIVATE plumb_core GTest::gtest_main)
+target_compile_options(test_loop_filter PRIVATE ${PLUMB_WARNINGS})
+gtest_discover_tests(test_loop_filter DISCOVERY_TIMEOUT 60)
+add_executable(test_loop test_loop.cpp)
+target_include_directories(test_loop PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)
+target_link_libraries(test_loop PRIVATE plumb::sdk plumb_io_gltf plumb_io_common GTest::gtest_main)
+target_compile_options(test_loop PRIVATE ${PLUMB_WARNINGS})
+target_compile_definitions(test_loop PRIVATE PLUMB_PLUGIN_PATH="$<TARGET_FILE:plumb>"
+                           PLUMB_TEST_DATA_DIR="${PLUMB_TEST_DATA_DIR}")
+add_dependencies(test_loop plumb)
+gtest_discover_tests(test_loop DISCOVERY_TIMEOUT 60)

@@ -573,7 +573,27 @@ typedef struct plumb_clip_desc {
   const double* rotations;          /* [frame_count*joint_count*4] local, host order */
   const double* translations;       /* optional [frame_count*joint_count*3] */
   const uint8_t* excluded;          /* optional [frame_count]: 1 = leave out (bind pose...) */
+  /* Appended: a host passing the struct up to `excluded` (struct_size 48 on
+   * 64-bit builds) is accepted and gets flags = 0. */
+  uint32_t flags;                   /* PLUMB_CLIP_* */
+  uint32_t reserved0;               /* 0 */
+  /* With PLUMB_CLIP_LOOP: the cycle's duration. 0 = the included frames'
+   * count x their frame step (the frame after the last included frame is
+   * the first one); any other value must agree with that within a tenth of
+   * a frame (a check that the included frames are exactly one period). */
+  double loop_period_s;
 } plumb_clip_desc;
+
+/* plumb_clip_desc.flags */
+enum {
+  /* The clip is one cycle of a looping motion (a game's walk cycle): the
+   * included frames (leading and trailing excluded frames left out, e.g. a
+   * duplicate of the first pose at the end) are one period. Filters,
+   * derivatives and stance phases then wrap around the seam instead of
+   * treating the ends as boundaries; a root that travels is unwrapped by
+   * its displacement per cycle (docs/inputs.md "Looping clips"). */
+  PLUMB_CLIP_LOOP = 1u << 0
+};
 
 typedef int32_t plumb_contact_method;
 enum {
