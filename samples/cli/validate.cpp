@@ -758,6 +758,10 @@ int run_validate(const ValidateArgs& a, const plumb::Library& lib, ClipOutcome* 
   cd.rotations = rots.data();
   cd.translations = trans.empty() ? nullptr : trans.data();
   cd.excluded = excluded.data();
+  // A looping clip (--loop, or detected by the glTF/Assimp readers): the
+  // included frames are one period (a duplicate last pose is excluded by
+  // the reader); the plugin wraps filters, derivatives and stance phases.
+  if (clip.loop) cd.flags |= PLUMB_CLIP_LOOP;
 
   plumb_analysis_info ai{};
   ai.struct_size = sizeof ai;
@@ -1060,6 +1064,13 @@ int run_validate(const ValidateArgs& a, const plumb::Library& lib, ClipOutcome* 
     for (size_t i = 0; i < clip.excluded_frames.size(); ++i)
       ex.push_back({{"frame", clip.excluded_frames[i]}, {"reason", clip.exclusion_reasons[i]}});
     s["excluded_frames"] = ex;
+    // Whether the clip was analysed as a cycle, and why (the reader's
+    // loop_source); the filter kind says in place or root motion.
+    if (clip.loop)
+      s["loop"] = {{"treated_as_loop", true}, {"source", clip.loop_source}, {"filter", sum.filter_kind},
+                   {"period_frames", frames - clip.excluded_frames.size()}};
+    else
+      s["loop"] = {{"treated_as_loop", false}};
     s["peaks"] = {{"left", {{"vertical_n", sum.peak_vertical_n[0]}}},
                   {"right", {{"vertical_n", sum.peak_vertical_n[1]}}}};
     s["ground_height_m"] = sum.ground_height_m;

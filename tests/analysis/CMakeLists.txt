@@ -40,3 +40,11 @@ target_compile_definitions(test_loop PRIVATE PLUMB_PLUGIN_PATH="$<TARGET_FILE:pl
                            PLUMB_TEST_DATA_DIR="${PLUMB_TEST_DATA_DIR}")
 add_dependencies(test_loop plumb)
 gtest_discover_tests(test_loop DISCOVERY_TIMEOUT 60)
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(test_loop_cli test_loop_cli.cpp)
+target_link_libraries(test_loop_cli PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_options(test_loop_cli PRIVATE ${PLUMB_WARNINGS})
+target_compile_definitions(test_loop_cli PRIVATE PLUMB_CLI="$<TARGET_FILE:plumb_cli>"
+                           PLUMB_TEST_DATA_DIR="${PLUMB_TEST_DATA_DIR}")
+add_dependencies(test_loop_cli plumb_cli)
+gtest_discover_tests(test_loop_cli DISCOVERY_TIMEOUT 60)
