@@ -42,6 +42,14 @@ bool AxisConversion::make(const plumb_conventions& c, AxisConversion* out, const
   Mat3 m = Mat3::Identity();
   if (a.mirrored) m(1, 1) = -1;
   a.host_to_internal = m * r;
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k)
+      if (a.host_to_internal(i, k) != 0) {
+        a.source[i] = k;
+        a.sign[i] = a.host_to_internal(i, k);
+        a.target[k] = i;
+      }
+  a.det = a.mirrored ? -1 : 1;
   *out = a;
   return true;
 }
@@ -49,15 +57,19 @@ bool AxisConversion::make(const plumb_conventions& c, AxisConversion* out, const
 Quat AxisConversion::rotation_to_internal(const double* q) const {
   Quat h = quaternion_order == PLUMB_QUAT_WXYZ ? Quat(q[0], q[1], q[2], q[3])
                                                : Quat(q[3], q[0], q[1], q[2]);
-  Quat r = up_rotation * h * up_rotation.conjugate();
-  // Mirroring across the XZ plane maps rotation (w, x, y, z) to (w, -x, y, -z).
-  if (mirrored) r = Quat(r.w(), -r.x(), r.y(), -r.z());
-  return r;
+  // The vector part is an axial vector: up_rotation * h * up_rotation^-1
+  // turns it by the up rotation, and mirroring across the XZ plane maps
+  // (w, x, y, z) to (w, -x, y, -z) = (w, -diag(1, -1, 1) v). Together:
+  // (w, det H v) with H = host_to_internal, a signed permutation (exact).
+  const double hv[3] = {h.x(), h.y(), h.z()};
+  const Vec3 v = det * direction_to_internal(hv);
+  return Quat(h.w(), v.x(), v.y(), v.z());
 }
 
 Quat AxisConversion::rotation_to_host(const Quat& q) const {
-  Quat r = mirrored ? Quat(q.w(), -q.x(), q.y(), -q.z()) : q;
-  return up_rotation.conjugate() * r * up_rotation;
+  // The inverse of rotation_to_internal: (w, det Hᵀ v).
+  const Vec3 v = axial_to_host(q.vec());
+  return Quat(q.w(), v.x(), v.y(), v.z());
 }
 
 void AxisConversion::write_quat(const Quat& q, double* out) const {

@@ -17,26 +17,36 @@ struct AxisConversion {
   Mat3 host_to_internal = Mat3::Identity();  // orthogonal, det = ±1
   Quat up_rotation = Quat::Identity();       // the proper (rotation) part
   bool mirrored = false;                     // left-handed: internal y negated after rotating
+  // host_to_internal is a signed permutation (rows of the identity, up to
+  // sign): internal[i] = sign[i] * host[source[i]]. The per-frame
+  // conversions use this form, which is exact (no 3x3 product, no
+  // quaternion product with the irrational components of a 90-degree turn).
+  // And back: host[k] = sign[target[k]] * internal[target[k]].
+  int source[3] = {0, 1, 2};
+  double sign[3] = {1, 1, 1};
+  int target[3] = {0, 1, 2};
+  double det = 1;                            // -1 when mirrored (axial vectors)
 
   // Validates and fills. Returns false (and a reason) on a bad value.
   static bool make(const plumb_conventions& c, AxisConversion* out, const char** reason);
 
   // host units/axes -> metres, internal axes
   Vec3 position_to_internal(const double* p) const {
-    return metres_per_unit * (host_to_internal * Vec3(p[0], p[1], p[2]));
+    return metres_per_unit * direction_to_internal(p);
   }
   Vec3 direction_to_internal(const double* p) const {
-    return host_to_internal * Vec3(p[0], p[1], p[2]);
+    return Vec3(sign[0] * p[source[0]], sign[1] * p[source[1]], sign[2] * p[source[2]]);
   }
   // Reads a host quaternion (declared order) and expresses the same
   // rotation in internal axes. Not normalised.
   Quat rotation_to_internal(const double* q) const;
   // internal -> host axes (SI): positions and velocities (polar vectors)
-  Vec3 vector_to_host(const Vec3& v) const { return host_to_internal.transpose() * v; }
-  // angular velocity, moments (axial vectors) pick up det = -1 when mirrored
-  Vec3 axial_to_host(const Vec3& v) const {
-    return mirrored ? Vec3(-(host_to_internal.transpose() * v)) : Vec3(host_to_internal.transpose() * v);
+  Vec3 vector_to_host(const Vec3& v) const {
+    return Vec3(sign[target[0]] * v[target[0]], sign[target[1]] * v[target[1]],
+                sign[target[2]] * v[target[2]]);
   }
+  // angular velocity, moments (axial vectors) pick up det = -1 when mirrored
+  Vec3 axial_to_host(const Vec3& v) const { return det * vector_to_host(v); }
   Quat rotation_to_host(const Quat& q) const;
   void write_quat(const Quat& q, double* out) const;  // host component order
 };

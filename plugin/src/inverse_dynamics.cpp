@@ -29,7 +29,7 @@ bool InverseDynamicsJob::Validate() const {
   const size_t n = m.joint_count();
   if (n == 0 || m.skeleton.parents.size() != n || !body_consistent(m)) return false;
   const size_t s = m.segment_joint.size();
-  if (s > 0 && !segment_com_acceleration_m_s2) return false;
+  if (s > 0 && !segment_com_acceleration_m_s2 && !shared_terms) return false;
   for (size_t k = 0; k < s; ++k) {
     const int32_t j = m.segment_joint[k];
     if (j < 0 || static_cast<size_t>(j) >= n) return false;
@@ -55,15 +55,24 @@ bool InverseDynamicsJob::Run() const {
   }
   // Each body's own terms, about its joint centre.
   const size_t s = m.segment_joint.size();
-  for (size_t k = 0; k < s; ++k) {
-    const int32_t j = m.segment_joint[k];
-    const Mat3 R = joint_orientation[j].toRotationMatrix();
-    const Vec3 r = R * m.segment_com_local_m[k];  // CoM − joint centre
-    const Vec3 f = m.segment_mass_kg[k] * (segment_com_acceleration_m_s2[k] - gravity_m_s2);
-    F[j] += f;
-    M[j] += rotational_term(R, m.body.segments[k].inertia_local_kgm2, angular_velocity_rad_s[j],
-                            angular_acceleration_rad_s2[j]) +
-            r.cross(f);
+  if (shared_terms) {
+    for (size_t k = 0; k < s; ++k) {
+      const int32_t j = m.segment_joint[k];
+      const SegmentTerms& t = shared_terms[k];
+      F[j] += t.force_n;
+      M[j] += t.rotational_nm + t.com_offset_m.cross(t.force_n);
+    }
+  } else {
+    for (size_t k = 0; k < s; ++k) {
+      const int32_t j = m.segment_joint[k];
+      const Mat3 R = joint_orientation[j].toRotationMatrix();
+      const Vec3 r = R * m.segment_com_local_m[k];  // CoM − joint centre
+      const Vec3 f = m.segment_mass_kg[k] * (segment_com_acceleration_m_s2[k] - gravity_m_s2);
+      F[j] += f;
+      M[j] += rotational_term(R, m.body.segments[k].inertia_local_kgm2, angular_velocity_rad_s[j],
+                              angular_acceleration_rad_s2[j]) +
+              r.cross(f);
+    }
   }
   // External wrenches where they act (they help: subtract).
   for (size_t c = 0; c < contact_count; ++c) {
@@ -107,6 +116,50 @@ Wrench demanded_external_wrench(const Model& m, const Vec3* pos, const Quat* rot
     out.force_n += f;
     moment_o += rotational_term(R, m.body.segments[k].inertia_local_kgm2, w[j], wdot[j]) +
                 (c - o).cross(f);
+  }
+  if (!(mass > 0)) return Wrench{Vec3::Zero(), Vec3::Zero(), pos[0]};
+  const Vec3 G = weighted / mass;
+  out.point_m = G;
+  out.moment_nm = moment_o + (o - G).cross(out.force_n);
+  if (mass_kg) *mass_kg = mass;
+  return out;
+}
+
+bool segment_terms(const Model& m, const Quat* rot, const Vec3* w, const Vec3* wdot,
+                   const Vec3* acc, const Vec3& g, SegmentTerms* out) {
+  const size_t s = m.segment_joint.size();
+  if (!body_consistent(m) || (s > 0 && (!rot || !w || !wdot || !acc || !out))) return false;
+  for (size_t k = 0; k < s; ++k) {
+    const int32_t j = m.segment_joint[k];
+    const Mat3 R = rot[j].toRotationMatrix();
+    SegmentTerms& t = out[k];
+    t.com_offset_m = R * m.segment_com_local_m[k];
+    t.force_n = m.segment_mass_kg[k] * (acc[k] - g);
+    t.rotational_nm = rotational_term(R, m.body.segments[k].inertia_local_kgm2, w[j], wdot[j]);
+  }
+  return true;
+}
+
+Wrench demanded_external_wrench(const Model& m, const Vec3* pos, const SegmentTerms* terms,
+                                double* mass_kg) {
+  Wrench out;
+  if (mass_kg) *mass_kg = 0;
+  if (m.joint_count() == 0 || !pos) return out;
+  out.point_m = pos[0];
+  const size_t s = m.segment_joint.size();
+  if (s == 0 || !body_consistent(m) || !terms) return out;
+  // As the overload above, term for term (identical results).
+  const Vec3 o = pos[0];
+  double mass = 0;
+  Vec3 weighted = Vec3::Zero(), moment_o = Vec3::Zero();
+  for (size_t k = 0; k < s; ++k) {
+    const int32_t j = m.segment_joint[k];
+    const SegmentTerms& t = terms[k];
+    const Vec3 c = pos[j] + t.com_offset_m;
+    weighted += m.segment_mass_kg[k] * c;
+    mass += m.segment_mass_kg[k];
+    out.force_n += t.force_n;
+    moment_o += t.rotational_nm + (c - o).cross(t.force_n);
   }
   if (!(mass > 0)) return Wrench{Vec3::Zero(), Vec3::Zero(), pos[0]};
   const Vec3 G = weighted / mass;

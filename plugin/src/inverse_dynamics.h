@@ -62,6 +62,21 @@ struct ContactWrench {
   Vec3 free_moment_nm = Vec3::Zero();     // pure moment on the body, world
 };
 
+// The terms of one segment that both the demanded external wrench and the
+// joint pass need (world frame), computed once per frame by segment_terms().
+struct SegmentTerms {
+  Vec3 com_offset_m = Vec3::Zero();   // r = R_j c_local: CoM − joint centre
+  Vec3 force_n = Vec3::Zero();        // m (a − g)
+  Vec3 rotational_nm = Vec3::Zero();  // I ω̇_j + ω_j × I ω_j, I about the CoM
+};
+
+// [s] out. Requires a body (segment arrays consistent with body.segments):
+// false otherwise, out untouched. [real-time]
+bool segment_terms(const Model& model, const Quat* joint_orientation,
+                   const Vec3* angular_velocity_rad_s, const Vec3* angular_acceleration_rad_s2,
+                   const Vec3* segment_com_acceleration_m_s2, const Vec3& gravity_m_s2,
+                   SegmentTerms* out);
+
 // The Newton–Euler backward pass, as a job (Validate/Run; owns nothing).
 // Array sizes: n = model->joint_count(), s = model->segment_joint.size().
 struct InverseDynamicsJob {
@@ -74,6 +89,10 @@ struct InverseDynamicsJob {
   const ContactWrench* contacts = nullptr;         // [contact_count]
   size_t contact_count = 0;
   Vec3 gravity_m_s2 = gravity_vector();
+  // Optional [s]: segment_terms() of the same frame and gravity (then the
+  // orientations, angular velocities and accelerations and segment
+  // accelerations are not read again). The results are the same bit for bit.
+  const SegmentTerms* shared_terms = nullptr;
 
   Vec3* joint_force_n = nullptr;                   // [n] out: parent on child, world
   Vec3* joint_moment_nm = nullptr;                 // [n] out: about the joint centre, world
@@ -98,6 +117,11 @@ Wrench demanded_external_wrench(const Model& model, const Vec3* joint_position_m
                                 const Vec3* segment_com_acceleration_m_s2,
                                 const Vec3& gravity_m_s2 = gravity_vector(),
                                 double* mass_kg = nullptr);
+
+// The same from segment_terms() of that frame, bit for bit (the terms can
+// then be shared with InverseDynamicsJob::shared_terms).
+Wrench demanded_external_wrench(const Model& model, const Vec3* joint_position_m,
+                                const SegmentTerms* terms, double* mass_kg = nullptr);
 
 // Segment CoM accelerations of rigid bodies from their joint origins':
 // a_c = a_j + ω̇_j × r + ω_j × (ω_j × r), r = R_j c_local.  [s] out.

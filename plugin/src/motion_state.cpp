@@ -6,23 +6,12 @@
 #include "inverse_dynamics.h"
 #include "kinematics.h"
 #include "message.h"
+#include "rotation_filter.h"
 
 namespace plumb {
 namespace {
 
 constexpr size_t align64(size_t x) { return (x + 63) & ~size_t(63); }
-
-// The same rotation as a world-frame angular displacement: q_b * q_a^-1 as
-// axis * angle (shortest way round).
-Vec3 rotation_vector(const Quat& qa, const Quat& qb) {
-  Quat d = qb * qa.conjugate();
-  if (d.w() < 0) d.coeffs() = -d.coeffs();
-  const Vec3 v(d.x(), d.y(), d.z());
-  const double s = v.norm();
-  if (s < 1e-12) return 2.0 * v;  // small-angle limit
-  const double angle = 2.0 * std::atan2(s, d.w());
-  return v * (angle / s);
-}
 
 // Weights of the 3-point Lagrange derivative of samples at times t0 < t1 < t2,
 // evaluated at t = t[k]. d1 for the first derivative, d2 for the second.
@@ -46,6 +35,7 @@ size_t MotionState::array_bytes(const Model& model, uint32_t lag, const Realtime
   const size_t n = model.joint_count(), s = model.segment_joint.size();
   b += align64(RealtimeFilter::bytes_needed(design, static_cast<uint32_t>(s), static_cast<uint32_t>(n)));
   b += 2 * align64(s * sizeof(Vec3)) + 4 * align64(n * sizeof(Vec3));
+  b += align64(s * sizeof(SegmentTerms));
   return b;
 }
 
@@ -104,9 +94,11 @@ MotionState::MotionState(const Model* model, uint32_t lag, plumb_output_frame ou
   omega_dot_ = static_cast<Vec3*>(take(n * sizeof(Vec3)));
   jforce_ = static_cast<Vec3*>(take(n * sizeof(Vec3)));
   jmoment_ = static_cast<Vec3*>(take(n * sizeof(Vec3)));
+  seg_terms_ = static_cast<SegmentTerms*>(take(segs * sizeof(SegmentTerms)));
   for (size_t i = 0; i < segs; ++i) {
     new (&seg_com_[i]) Vec3(0, 0, 0);
     new (&seg_acc_[i]) Vec3(0, 0, 0);
+    new (&seg_terms_[i]) SegmentTerms();
   }
   for (size_t i = 0; i < n; ++i) {
     new (&omega_[i]) Vec3(0, 0, 0);
@@ -372,8 +364,9 @@ void MotionState::write_dynamics(int64_t newest, bool probe, const RealtimeConta
   for (size_t k = 0; k < segs; ++k) filter_.get(static_cast<uint32_t>(k), nullptr, nullptr, &seg_acc_[k], probe);
   for (size_t j = 0; j < n; ++j)
     filter_.get_rotation(static_cast<uint32_t>(j), nullptr, &omega_[j], &omega_dot_[j], probe);
-  const Wrench demanded =
-      demanded_external_wrench(m, cur.pos, cur.rot, omega_, omega_dot_, seg_acc_);
+  // The segment terms once, for the demanded wrench and the joint pass.
+  if (!segment_terms(m, cur.rot, omega_, omega_dot_, seg_acc_, gravity_vector(), seg_terms_)) return;
+  const Wrench demanded = demanded_external_wrench(m, cur.pos, seg_terms_);
   const ContactModel& cm = *m.contact;
   const FootWorld* feet = feet_at(e, newest, probe);
   GroundPlane plane;
@@ -448,6 +441,7 @@ void MotionState::write_dynamics(int64_t newest, bool probe, const RealtimeConta
   job.angular_velocity_rad_s = omega_;
   job.angular_acceleration_rad_s2 = omega_dot_;
   job.segment_com_acceleration_m_s2 = seg_acc_;
+  job.shared_terms = seg_terms_;
   job.contacts = cw;
   job.contact_count = nc;
   job.joint_force_n = jforce_;
@@ -651,9 +645,11 @@ void MotionState::write_result(int64_t newest, bool probe, plumb_frame_result* r
   if (fits && has_vel &&
       field_fits(offsetof(plumb_frame_result, joint_angular_velocity_radps) + sizeof(double*)) &&
       r->joint_angular_velocity_radps) {
-    const double dt = t3[qb] - t3[qa];
+    const double inv_dt = 1.0 / (t3[qb] - t3[qa]);
     for (size_t j = 0; j < n; ++j) {
-      Vec3 wv = rotation_vector(w3[qa].rot[j], w3[qb].rot[j]) / dt;
+      // World-frame angular displacement q_b q_a^-1 (shortest way), by
+      // rotation_log's series for the small frame-to-frame turns.
+      Vec3 wv = rotation_log(w3[qa].rot[j], w3[qb].rot[j]) * inv_dt;
       if (host_axes) wv = c.axial_to_host(wv);
       double* o = r->joint_angular_velocity_radps + 3 * j;
       o[0] = wv.x(); o[1] = wv.y(); o[2] = wv.z();

@@ -20,6 +20,7 @@
 #include "contact.h"
 #include "filter.h"
 #include "ground_reaction.h"
+#include "inverse_dynamics.h"
 #include "model.h"
 #include "score.h"
 #include "score_frame.h"
@@ -125,6 +126,7 @@ class MotionState {
   Vec3* omega_dot_ = nullptr; // [n] scratch
   Vec3* jforce_ = nullptr;    // [n] scratch
   Vec3* jmoment_ = nullptr;   // [n] scratch
+  SegmentTerms* seg_terms_ = nullptr;  // [s] scratch: shared by both dynamics passes
 
   // score (score.h): model constants, running clip score, and rings of the
   // feet and of the planted-point slide speeds (state: a probe reads them
