@@ -54,30 +54,4 @@ bool AxisConversion::make(const plumb_conventions& c, AxisConversion* out, const
   return true;
 }
 
-Quat AxisConversion::rotation_to_internal(const double* q) const {
-  Quat h = quaternion_order == PLUMB_QUAT_WXYZ ? Quat(q[0], q[1], q[2], q[3])
-                                               : Quat(q[3], q[0], q[1], q[2]);
-  // The vector part is an axial vector: up_rotation * h * up_rotation^-1
-  // turns it by the up rotation, and mirroring across the XZ plane maps
-  // (w, x, y, z) to (w, -x, y, -z) = (w, -diag(1, -1, 1) v). Together:
-  // (w, det H v) with H = host_to_internal, a signed permutation (exact).
-  const double hv[3] = {h.x(), h.y(), h.z()};
-  const Vec3 v = det * direction_to_internal(hv);
-  return Quat(h.w(), v.x(), v.y(), v.z());
-}
-
-Quat AxisConversion::rotation_to_host(const Quat& q) const {
-  // The inverse of rotation_to_internal: (w, det Hᵀ v).
-  const Vec3 v = axial_to_host(q.vec());
-  return Quat(q.w(), v.x(), v.y(), v.z());
-}
-
-void AxisConversion::write_quat(const Quat& q, double* out) const {
-  if (quaternion_order == PLUMB_QUAT_WXYZ) {
-    out[0] = q.w(); out[1] = q.x(); out[2] = q.y(); out[3] = q.z();
-  } else {
-    out[0] = q.x(); out[1] = q.y(); out[2] = q.z(); out[3] = q.w();
-  }
-}
-
 }  // namespace plumb

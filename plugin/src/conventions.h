@@ -38,8 +38,16 @@ struct AxisConversion {
     return Vec3(sign[0] * p[source[0]], sign[1] * p[source[1]], sign[2] * p[source[2]]);
   }
   // Reads a host quaternion (declared order) and expresses the same
-  // rotation in internal axes. Not normalised.
-  Quat rotation_to_internal(const double* q) const;
+  // rotation in internal axes. Not normalised. The vector part is an axial
+  // vector: up_rotation * h * up_rotation^-1 turns it by the up rotation,
+  // and mirroring across the XZ plane maps (w, x, y, z) to (w, -x, y, -z) =
+  // (w, -diag(1, -1, 1) v). Together: (w, det H v), H = host_to_internal.
+  Quat rotation_to_internal(const double* q) const {
+    const bool wxyz = quaternion_order == PLUMB_QUAT_WXYZ;
+    const double* v = wxyz ? q + 1 : q;
+    return Quat(wxyz ? q[0] : q[3], det * sign[0] * v[source[0]], det * sign[1] * v[source[1]],
+                det * sign[2] * v[source[2]]);
+  }
   // internal -> host axes (SI): positions and velocities (polar vectors)
   Vec3 vector_to_host(const Vec3& v) const {
     return Vec3(sign[target[0]] * v[target[0]], sign[target[1]] * v[target[1]],
@@ -47,8 +55,23 @@ struct AxisConversion {
   }
   // angular velocity, moments (axial vectors) pick up det = -1 when mirrored
   Vec3 axial_to_host(const Vec3& v) const { return det * vector_to_host(v); }
-  Quat rotation_to_host(const Quat& q) const;
-  void write_quat(const Quat& q, double* out) const;  // host component order
+  // The inverse of rotation_to_internal: (w, det Hᵀ v).
+  Quat rotation_to_host(const Quat& q) const {
+    const Vec3 v = axial_to_host(q.vec());
+    return Quat(q.w(), v.x(), v.y(), v.z());
+  }
+  void write_quat(const Quat& q, double* out) const {  // host component order
+    double* v = out;
+    if (quaternion_order == PLUMB_QUAT_WXYZ) {
+      out[0] = q.w();
+      v = out + 1;
+    } else {
+      out[3] = q.w();
+    }
+    v[0] = q.x();
+    v[1] = q.y();
+    v[2] = q.z();
+  }
 };
 
 }  // namespace plumb

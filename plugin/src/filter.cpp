@@ -877,4 +877,22 @@ bool RealtimeFilter::get_rotation(uint32_t channel, Quat* orientation, Vec3* ome
   return true;
 }
 
+bool RealtimeFilter::get_dynamics(Vec3* acceleration, Vec3* omega, Vec3* omega_dot,
+                                  bool probe) const {
+  if (!count_ || fit_[probe ? 1 : 0]->out_frame < 0) return false;
+  if (!polynomial()) {  // the states hold them: copy
+    const PointIir* ps = piir_[probe ? 1 : 0];
+    const RotIir* rs = riir_[probe ? 1 : 0];
+    for (uint32_t i = 0; i < np_; ++i) acceleration[i] = ps[i].a;
+    for (uint32_t i = 0; i < nq_; ++i) {
+      omega[i] = rs[i].v;
+      omega_dot[i] = rs[i].a;
+    }
+    return true;
+  }
+  for (uint32_t i = 0; i < np_; ++i) get(i, nullptr, nullptr, &acceleration[i], probe);
+  for (uint32_t i = 0; i < nq_; ++i) get_rotation(i, nullptr, &omega[i], &omega_dot[i], probe);
+  return true;
+}
+
 }  // namespace plumb

@@ -233,6 +233,11 @@ class RealtimeFilter {
   // acceleration of a rotation channel (method: rotation_filter.h).
   bool get_rotation(uint32_t channel, Quat* orientation, Vec3* omega, Vec3* omega_dot,
                     bool probe = false) const;
+  // [real-time] What inverse dynamics reads, every channel in one call:
+  // point accelerations [point_channels], angular velocities and
+  // accelerations [rotation_channels] (the same values as get and
+  // get_rotation). False, outputs untouched, if there is no output.
+  bool get_dynamics(Vec3* acceleration, Vec3* omega, Vec3* omega_dot, bool probe = false) const;
 
   int64_t count() const;  // frames accepted since init/reset
   const RealtimeDesign& design() const { return design_; }

@@ -30,4 +30,16 @@ Vec3 body_com(const Model& model, const Vec3* pos, const Quat* rot) {
   return mass > 0 ? Vec3(sum / mass) : Vec3(pos[0]);
 }
 
+Vec3 body_com(const Model& model, const Vec3* segment_com, const Vec3& massless) {
+  const size_t s = model.segment_joint.size();
+  Vec3 sum = Vec3::Zero();
+  double mass = 0;
+  for (size_t k = 0; k < s; ++k) {  // the same sums as above
+    const double m = model.segment_mass_kg[k];
+    sum += m * segment_com[k];
+    mass += m;
+  }
+  return mass > 0 ? Vec3(sum / mass) : massless;
+}
+
 }  // namespace plumb

@@ -144,6 +144,7 @@ void MotionState::configure_contacts() {
     for (int p = 0; p < 3; ++p) cfg.nominal_height_m[f][p] = cm.foot[f].nominal_height_m[p];
   contact_.configure(cfg);
   for (auto& d : decided_) d = RealtimeContactFrame{};
+  newest_decided_ = -1;
 }
 
 MotionState::Slot MotionState::slot(uint32_t s) const {
@@ -266,13 +267,16 @@ plumb_status MotionState::step(const plumb_pose* pose, plumb_frame_result* resul
     const double* q = pose->rotations + 4 * j;
     const double n2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
     // A unit quaternion within float rounding; anything else is a host bug.
-    if (!std::isfinite(n2) || std::fabs(std::sqrt(n2) - 1.0) > 1e-2) {
+    const double norm = std::sqrt(n2);
+    if (!std::isfinite(n2) || std::fabs(norm - 1.0) > 1e-2) {
       w.str(what).str("frame ").num(frame).str(": joint ").num(int64_t(j)).ch(' ')
           .quoted(m.skeleton.names[j].c_str()).str(": rotation is not a unit quaternion (norm ")
-          .num(std::sqrt(n2)).str(")");
+          .num(norm).str(")");
       return PLUMB_ERROR_INVALID_POSE;
     }
-    local[j] = c.rotation_to_internal(q).normalized();
+    // The conversion is a signed permutation: the norm is the host's.
+    local[j] = c.rotation_to_internal(q);
+    local[j].coeffs() /= norm;
   }
   Vec3* offsets = nullptr;
   if (pose->translations) {
@@ -292,7 +296,13 @@ plumb_status MotionState::step(const plumb_pose* pose, plumb_frame_result* resul
   const Slot s = slot(slot_of(frame, frame, probe));
   *s.time = pose->time_s;
   forward_kinematics(m, c.position_to_internal(pose->root_translation), local, offsets, s.pos, s.rot);
-  *s.com = m.has_body() ? body_com(m, s.pos, s.rot) : s.pos[0];
+  // Segment CoMs once: for the whole-body CoM and the filter.
+  const size_t segs = m.segment_joint.size();
+  for (size_t k = 0; k < segs; ++k) {
+    const int32_t j = m.segment_joint[k];
+    seg_com_[k] = s.pos[j] + s.rot[j] * m.segment_com_local_m[k];
+  }
+  *s.com = m.has_body() ? body_com(m, seg_com_, s.pos[0]) : s.pos[0];
   // The score needs the dynamics of every frame: without a result from the
   // host, an internal one (no per-joint arrays) receives them.
   if (!result) {
@@ -308,11 +318,6 @@ plumb_status MotionState::step(const plumb_pose* pose, plumb_frame_result* resul
   dyn_.valid = false;
   dyn_.in_contact[0] = dyn_.in_contact[1] = 0;
   if (dynamics_) {
-    const size_t segs = m.segment_joint.size();
-    for (size_t k = 0; k < segs; ++k) {
-      const int32_t j = m.segment_joint[k];
-      seg_com_[k] = s.pos[j] + s.rot[j] * m.segment_com_local_m[k];
-    }
     RealtimeContactFrame out;
     if (probe) {
       filter_.probe(pose->time_s, seg_com_, s.rot);
@@ -321,7 +326,10 @@ plumb_status MotionState::step(const plumb_pose* pose, plumb_frame_result* resul
       write_dynamics(frame, true, copy, got ? &out : nullptr, result);
     } else {
       filter_.push(pose->time_s, seg_com_, s.rot);
-      if (contact_.step(pose->time_s, feet, &out)) decided_[out.frame % kDecided] = out;
+      if (contact_.step(pose->time_s, feet, &out)) {
+        decided_[out.frame % kDecided] = out;
+        if (out.frame > newest_decided_) newest_decided_ = out.frame;
+      }
       write_dynamics(frame, false, contact_, nullptr, result);
     }
   }
@@ -352,18 +360,23 @@ void MotionState::write_dynamics(int64_t newest, bool probe, const RealtimeConta
       c = decided;
       best = decided->frame;
     }
-    for (const RealtimeContactFrame& d : decided_)
-      if (d.frame > best && d.frame <= e) {
-        best = d.frame;
-        c = &d;
-      }
+    // The newest decision stored, when it is not after e, is the one the
+    // scan below would find (every other stored frame is older).
+    const RealtimeContactFrame& last = decided_[newest_decided_ >= 0 ? newest_decided_ % kDecided : 0];
+    if (newest_decided_ >= 0 && newest_decided_ <= e && last.frame == newest_decided_) {
+      if (newest_decided_ > best) c = &last;
+    } else {
+      for (const RealtimeContactFrame& d : decided_)
+        if (d.frame > best && d.frame <= e) {
+          best = d.frame;
+          c = &d;
+        }
+    }
   }
   if (!c) return;
-  const size_t n = m.joint_count(), segs = m.segment_joint.size();
+  const size_t n = m.joint_count();
   const Slot cur = slot(slot_of(e, newest, probe));
-  for (size_t k = 0; k < segs; ++k) filter_.get(static_cast<uint32_t>(k), nullptr, nullptr, &seg_acc_[k], probe);
-  for (size_t j = 0; j < n; ++j)
-    filter_.get_rotation(static_cast<uint32_t>(j), nullptr, &omega_[j], &omega_dot_[j], probe);
+  filter_.get_dynamics(seg_acc_, omega_, omega_dot_, probe);
   // The segment terms once, for the demanded wrench and the joint pass.
   if (!segment_terms(m, cur.rot, omega_, omega_dot_, seg_acc_, gravity_vector(), seg_terms_)) return;
   const Wrench demanded = demanded_external_wrench(m, cur.pos, seg_terms_);

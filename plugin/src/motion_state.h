@@ -120,6 +120,7 @@ class MotionState {
   // contact decisions by frame (ring of kDecided)
   static constexpr int kDecided = 64;
   RealtimeContactFrame decided_[kDecided];
+  int64_t newest_decided_ = -1;  // the largest frame in decided_ (-1: none)
   Vec3* seg_com_ = nullptr;   // [s] scratch: segment CoMs of the new frame
   Vec3* seg_acc_ = nullptr;   // [s] scratch
   Vec3* omega_ = nullptr;     // [n] scratch

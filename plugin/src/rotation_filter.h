@@ -63,30 +63,41 @@ bool smooth_rotations_offline(const std::vector<Quat>& q, double rate_hz, double
 // the last bit or two.
 
 namespace rotation_series {
-// atan(x) / x = sum (-1)^k x^2k / (2k + 1) for x^2 <= 1/16, k = 0..12
-// (remainder <= x^26 / 27 < 1e-17).
+// c[0] + x c[1] + ... + x^(N-1) c[N-1] (Horner; N is a constant, unrolled).
+template <int N>
+inline double horner(const double* c, double x) {
+  double p = c[N - 1];
+  for (int k = N - 2; k >= 0; --k) p = c[k] + x * p;
+  return p;
+}
+// atan(x) / x = sum (-1)^k x^2k / (2k + 1) for x^2 <= 1/16. An alternating
+// series: the first term left out bounds the remainder, so as many terms as
+// keep it under 1e-17: 13 terms up to x^2 = 1/16 (x^26 / 27), 8 up to
+// 1/128 (x^16 / 17 < 9e-19), 6 up to 1/1024 (x^12 / 13 < 7e-20; most
+// frame-to-frame turns, under 3.6 degrees).
 inline double atan_over_x(double x2) {
   constexpr double c[13] = {1.0,        -1.0 / 3,  1.0 / 5,  -1.0 / 7,  1.0 / 9,
                             -1.0 / 11,  1.0 / 13,  -1.0 / 15, 1.0 / 17, -1.0 / 19,
                             1.0 / 21,   -1.0 / 23, 1.0 / 25};
-  double p = c[12];
-  for (int k = 11; k >= 0; --k) p = c[k] + x2 * p;
-  return p;
+  if (x2 <= 1.0 / 1024) return horner<6>(c, x2);
+  if (x2 <= 1.0 / 128) return horner<8>(c, x2);
+  return horner<13>(c, x2);
 }
 // cos h = sum (-1)^k h^2k / (2k)!, sin(h) / h = sum (-1)^k h^2k / (2k + 1)!
-// for h^2 <= 1/16, k = 0..7 (remainders < 1e-22).
+// for h^2 <= 1/16: 8 terms (remainders < 1e-22); 5 terms for h^2 <= 1/1024
+// (remainders h^10 / 10! < 3e-22).
 inline void cos_sinc(double h2, double* cos_h, double* sinc_h) {
   constexpr double c[8] = {1.0,           -1.0 / 2,         1.0 / 24,          -1.0 / 720,
                            1.0 / 40320,   -1.0 / 3628800,   1.0 / 479001600,   -1.0 / 87178291200};
   constexpr double s[8] = {1.0,           -1.0 / 6,         1.0 / 120,         -1.0 / 5040,
                            1.0 / 362880,  -1.0 / 39916800,  1.0 / 6227020800,  -1.0 / 1307674368000};
-  double pc = c[7], ps = s[7];
-  for (int k = 6; k >= 0; --k) {
-    pc = c[k] + h2 * pc;
-    ps = s[k] + h2 * ps;
+  if (h2 <= 1.0 / 1024) {
+    *cos_h = horner<5>(c, h2);
+    *sinc_h = horner<5>(s, h2);
+  } else {
+    *cos_h = horner<8>(c, h2);
+    *sinc_h = horner<8>(s, h2);
   }
-  *cos_h = pc;
-  *sinc_h = ps;
 }
 }  // namespace rotation_series
 
