@@ -4,7 +4,11 @@ e.g. before and after an optimisation: how many values are bit-identical and
 the largest difference per kind of value, relative to that value's largest
 magnitude over the run.
 
-    compare_results.py before.bin after.bin 31
+    compare_results.py before.bin after.bin 31 [FRAMES]
+
+With FRAMES (the clip's frame count: 994 for the walk) the dump is also
+reported in its three parts: the steps at lag 0 (2 x FRAMES rows: the clip
+forward and back), at lag 6 (the same), then the whole-clip analysis.
 """
 import math
 import struct
@@ -24,16 +28,8 @@ def columns(n):
     return names
 
 
-def main():
-    a_path, b_path, joints = sys.argv[1], sys.argv[2], int(sys.argv[3])
-    a = open(a_path, "rb").read()
-    b = open(b_path, "rb").read()
-    if len(a) != len(b):
-        sys.exit("sizes differ: %d and %d bytes" % (len(a), len(b)))
-    names = columns(joints)
+def report(title, x, y, names):
     width = len(names)
-    x = struct.unpack("%dd" % (len(a) // 8), a)
-    y = struct.unpack("%dd" % (len(b) // 8), b)
     scale, diff = {}, {}
     same = 0
     for i, (u, v) in enumerate(zip(x, y)):
@@ -45,11 +41,33 @@ def main():
             diff[name] = max(diff.get(name, 0.0), abs(u - v))
         elif math.isnan(u) != math.isnan(v):
             diff[name] = math.inf
-    print("%d values, %d bit-identical (%.1f %%)" % (len(x), same, 100.0 * same / len(x)))
+    worst = max((diff.get(n, 0.0) / scale[n] if scale.get(n) else 0.0) for n in names)
+    print("%s: %d values, %d bit-identical (%.1f %%), largest relative difference %.2g" %
+          (title, len(x), same, 100.0 * same / max(len(x), 1), worst))
     print("%-26s %12s %12s %10s" % ("value", "max |diff|", "max |value|", "relative"))
     for name in dict.fromkeys(names):
         s, d = scale.get(name, 0.0), diff.get(name, 0.0)
         print("%-26s %12.3g %12.3g %10.2g" % (name, d, s, d / s if s else 0.0))
+
+
+def main():
+    a_path, b_path, joints = sys.argv[1], sys.argv[2], int(sys.argv[3])
+    a = open(a_path, "rb").read()
+    b = open(b_path, "rb").read()
+    if len(a) != len(b):
+        sys.exit("sizes differ: %d and %d bytes" % (len(a), len(b)))
+    names = columns(joints)
+    width = len(names)
+    x = struct.unpack("%dd" % (len(a) // 8), a)
+    y = struct.unpack("%dd" % (len(b) // 8), b)
+    report("all", x, y, names)
+    if len(sys.argv) > 4:
+        f = int(sys.argv[4])
+        parts = (("steps, lag 0", 0, 2 * f), ("steps, lag 6", 2 * f, 4 * f),
+                 ("analysis", 4 * f, len(x) // width))
+        for title, r0, r1 in parts:
+            print()
+            report(title, x[r0 * width:r1 * width], y[r0 * width:r1 * width], names)
 
 
 if __name__ == "__main__":
