@@ -750,12 +750,13 @@ void RealtimeFilter::iir_step(bool probe, double time_s, const Vec3* points,
   const double p00 = m00 * n00 + m01 * n10, p01 = m00 * n01 + m01 * n11;
   const double p10 = m10 * n00 + m11 * n10, p11 = m10 * n01 + m11 * n11;
   const double q0 = m01 * w2 * g, q1 = m11 * w2 * g;
+  const double inv_h = 1.0 / h;  // one division per step, not three per channel
   for (uint32_t i = 0; i < np_; ++i) {
     const PointIir& a = pin[i];
     const Vec3 su = a.u + points[i];
     const Vec3 y = p00 * a.y + p01 * a.v + q0 * su;
     const Vec3 v = p10 * a.y + p11 * a.v + q1 * su;
-    pout[i] = PointIir{y, v, (v - a.v) / h, points[i]};
+    pout[i] = PointIir{y, v, (v - a.v) * inv_h, points[i]};
   }
   for (uint32_t i = 0; i < nq_; ++i) {
     // The same step in the rotation-vector chart at the current output y
@@ -765,7 +766,7 @@ void RealtimeFilter::iir_step(bool probe, double time_s, const Vec3* points,
     const Vec3 su = rotation_log(a.y, a.u) + rotation_log(a.y, q);
     const Vec3 dy = p01 * a.v + q0 * su;
     const Vec3 v = p11 * a.v + q1 * su;
-    rout[i] = RotIir{(rotation_exp(dy) * a.y).normalized(), q, v, (v - a.v) / h};
+    rout[i] = RotIir{(rotation_exp(dy) * a.y).normalized(), q, v, (v - a.v) * inv_h};
   }
   f = Fit{k, 0, time_s, 1, kHasValue | kHasVelocity | kHasAcceleration | kSteady};
 }

@@ -276,7 +276,7 @@ plumb_status MotionState::step(const plumb_pose* pose, plumb_frame_result* resul
     }
     // The conversion is a signed permutation: the norm is the host's.
     local[j] = c.rotation_to_internal(q);
-    local[j].coeffs() /= norm;
+    local[j].coeffs() *= 1.0 / norm;
   }
   Vec3* offsets = nullptr;
   if (pose->translations) {
