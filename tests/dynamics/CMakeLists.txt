@@ -8,6 +8,7 @@ add_executable(test_dynamics
   test_mjcf.cpp
   test_mujoco.cpp
   test_realtime.cpp
+  test_conventions.cpp
   ${CMAKE_SOURCE_DIR}/tests/abi/alloc_hooks.cpp)
 target_include_directories(test_dynamics PRIVATE ${CMAKE_SOURCE_DIR}/tests/common ${CMAKE_SOURCE_DIR}/tests/abi)
 target_link_libraries(test_dynamics PRIVATE plumb_core plumb_io_mjcf plumb_io_bvh GTest::gtest_main)

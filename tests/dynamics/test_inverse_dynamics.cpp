@@ -313,3 +313,70 @@ TEST(InverseDynamics, SegmentComAccelerationsFromJointOrigins) {
   plumb::segment_com_accelerations(*m, k.rot.data(), k.acc.data(), k.w.data(), k.wdot.data(), out.data());
   for (size_t s = 0; s < out.size(); ++s) EXPECT_LT((out[s] - k.seg_acc[s]).norm(), 1e-12 * (1 + k.seg_acc[s].norm()));
 }
+
+// The real-time step computes the segment terms once and hands them to the
+// demanded wrench and the joint pass; both must give exactly what they give
+// from the kinematics (which the closed-form tests above check), contacts
+// included.
+TEST(InverseDynamics, SharedSegmentTermsGiveTheSameLoadsBitForBit) {
+  auto m = humanoid();
+  ASSERT_TRUE(m);
+  const size_t s = m->segment_joint.size();
+  std::mt19937 rng(23);
+  for (int trial = 0; trial < 20; ++trial) {
+    const WorldKinematics k = forward(*m, random_state(m->joint_count(), rng));
+    ContactWrench c;
+    c.joint = static_cast<int32_t>(m->joint_count() - 1);
+    c.point_m = k.pos[c.joint] + random_vec(rng, 0.1);
+    c.force_n = random_vec(rng, 500.0);
+    c.free_moment_nm = random_vec(rng, 5.0);
+    const JointLoads ref = run_id(*m, k, &c, 1);
+    std::vector<plumb::SegmentTerms> terms(s);
+    ASSERT_TRUE(plumb::segment_terms(*m, k.rot.data(), k.w.data(), k.wdot.data(), k.seg_acc.data(),
+                                     plumb::gravity_vector(), terms.data()));
+    JointLoads shared;
+    shared.force.assign(m->joint_count(), Vec3::Constant(NAN));
+    shared.moment.assign(m->joint_count(), Vec3::Constant(NAN));
+    InverseDynamicsJob job;
+    job.model = m.get();
+    job.joint_position_m = k.pos.data();
+    job.joint_orientation = k.rot.data();
+    job.angular_velocity_rad_s = k.w.data();
+    job.angular_acceleration_rad_s2 = k.wdot.data();
+    job.shared_terms = terms.data();  // no segment accelerations: the terms carry them
+    job.contacts = &c;
+    job.contact_count = 1;
+    job.joint_force_n = shared.force.data();
+    job.joint_moment_nm = shared.moment.data();
+    ASSERT_TRUE(job.Run());
+    for (size_t j = 0; j < m->joint_count(); ++j) {
+      EXPECT_EQ(shared.force[j], ref.force[j]) << "joint " << j;
+      EXPECT_EQ(shared.moment[j], ref.moment[j]) << "joint " << j;
+    }
+    const plumb::Wrench a = plumb::demanded_external_wrench(*m, k.pos.data(), k.rot.data(), k.w.data(),
+                                                            k.wdot.data(), k.seg_acc.data());
+    double mass = 0;
+    const plumb::Wrench b = plumb::demanded_external_wrench(*m, k.pos.data(), terms.data(), &mass);
+    EXPECT_EQ(a.force_n, b.force_n);
+    EXPECT_EQ(a.moment_nm, b.moment_nm);
+    EXPECT_EQ(a.point_m, b.point_m);
+    EXPECT_NEAR(mass, total_mass(*m), 1e-12 * mass);
+  }
+}
+
+// Without a body there are no segment terms: refused, output untouched.
+TEST(InverseDynamics, SegmentTermsNeedABody) {
+  auto m = humanoid();
+  ASSERT_TRUE(m);
+  m->segment_mass_kg.pop_back();  // inconsistent segment arrays
+  plumb::SegmentTerms t;
+  t.force_n = Vec3(1, 2, 3);
+  const Quat q = Quat::Identity();
+  const Vec3 z = Vec3::Zero();
+  std::vector<Quat> rot(m->joint_count(), q);
+  std::vector<Vec3> v(std::max(m->joint_count(), m->segment_joint.size()), z);
+  std::vector<plumb::SegmentTerms> out(m->segment_joint.size(), t);
+  EXPECT_FALSE(plumb::segment_terms(*m, rot.data(), v.data(), v.data(), v.data(),
+                                    plumb::gravity_vector(), out.data()));
+  EXPECT_EQ(out[0].force_n, Vec3(1, 2, 3));
+}

@@ -416,3 +416,39 @@ TEST(Realtime, PushProbeGetResetDoNotAllocate) {
   std::vector<int> probe_vector(10);
   EXPECT_GT(filter_test::allocation_count(), c0);
 }
+
+// get_dynamics (what the real-time step reads for inverse dynamics, every
+// channel in one call) gives get's and get_rotation's values bit for bit,
+// for the Butterworth (lag 0) and the polynomial (lag >= 1), step and probe;
+// nothing before the first output.
+TEST(Realtime, GetDynamicsEqualsThePerChannelGetters) {
+  for (uint32_t lag : {0u, 3u}) {
+    OwnedFilter o;
+    ASSERT_TRUE(o.make(design(100, lag), 3, 2));
+    Vec3 acc[3], w[2], wd[2];
+    EXPECT_FALSE(o.f.get_dynamics(acc, w, wd));
+    Vec3 p[3];
+    Quat q[2];
+    for (int k = 0; k < 25; ++k) {
+      const double t = k / 100.0;
+      for (int i = 0; i < 3; ++i) p[i] = Vec3(std::sin(3 * t + i), std::cos(2 * t), 0.1 * i * t * t);
+      for (int i = 0; i < 2; ++i)
+        q[i] = Quat(Eigen::AngleAxisd(1.5 * t * t + i, Vec3(1, 2, 3 - i).normalized()));
+      const bool probe = k == 24;
+      ASSERT_TRUE(probe ? o.f.probe(t, p, q) : o.f.push(t, p, q));
+      if (o.f.output_frame(probe) < 0) continue;
+      ASSERT_TRUE(o.f.get_dynamics(acc, w, wd, probe));
+      for (uint32_t i = 0; i < 3; ++i) {
+        Vec3 a;
+        ASSERT_TRUE(o.f.get(i, nullptr, nullptr, &a, probe));
+        EXPECT_EQ(acc[i], a) << "lag " << lag << " frame " << k;
+      }
+      for (uint32_t i = 0; i < 2; ++i) {
+        Vec3 a, b;
+        ASSERT_TRUE(o.f.get_rotation(i, nullptr, &a, &b, probe));
+        EXPECT_EQ(w[i], a) << "lag " << lag << " frame " << k;
+        EXPECT_EQ(wd[i], b) << "lag " << lag << " frame " << k;
+      }
+    }
+  }
+}
