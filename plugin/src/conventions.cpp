@@ -42,30 +42,16 @@ bool AxisConversion::make(const plumb_conventions& c, AxisConversion* out, const
   Mat3 m = Mat3::Identity();
   if (a.mirrored) m(1, 1) = -1;
   a.host_to_internal = m * r;
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k)
+      if (a.host_to_internal(i, k) != 0) {
+        a.source[i] = k;
+        a.sign[i] = a.host_to_internal(i, k);
+        a.target[k] = i;
+      }
+  a.det = a.mirrored ? -1 : 1;
   *out = a;
   return true;
-}
-
-Quat AxisConversion::rotation_to_internal(const double* q) const {
-  Quat h = quaternion_order == PLUMB_QUAT_WXYZ ? Quat(q[0], q[1], q[2], q[3])
-                                               : Quat(q[3], q[0], q[1], q[2]);
-  Quat r = up_rotation * h * up_rotation.conjugate();
-  // Mirroring across the XZ plane maps rotation (w, x, y, z) to (w, -x, y, -z).
-  if (mirrored) r = Quat(r.w(), -r.x(), r.y(), -r.z());
-  return r;
-}
-
-Quat AxisConversion::rotation_to_host(const Quat& q) const {
-  Quat r = mirrored ? Quat(q.w(), -q.x(), q.y(), -q.z()) : q;
-  return up_rotation.conjugate() * r * up_rotation;
-}
-
-void AxisConversion::write_quat(const Quat& q, double* out) const {
-  if (quaternion_order == PLUMB_QUAT_WXYZ) {
-    out[0] = q.w(); out[1] = q.x(); out[2] = q.y(); out[3] = q.z();
-  } else {
-    out[0] = q.x(); out[1] = q.y(); out[2] = q.z(); out[3] = q.w();
-  }
 }
 
 }  // namespace plumb

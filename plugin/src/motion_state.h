@@ -20,6 +20,7 @@
 #include "contact.h"
 #include "filter.h"
 #include "ground_reaction.h"
+#include "inverse_dynamics.h"
 #include "model.h"
 #include "score.h"
 #include "score_frame.h"
@@ -119,12 +120,14 @@ class MotionState {
   // contact decisions by frame (ring of kDecided)
   static constexpr int kDecided = 64;
   RealtimeContactFrame decided_[kDecided];
+  int64_t newest_decided_ = -1;  // the largest frame in decided_ (-1: none)
   Vec3* seg_com_ = nullptr;   // [s] scratch: segment CoMs of the new frame
   Vec3* seg_acc_ = nullptr;   // [s] scratch
   Vec3* omega_ = nullptr;     // [n] scratch
   Vec3* omega_dot_ = nullptr; // [n] scratch
   Vec3* jforce_ = nullptr;    // [n] scratch
   Vec3* jmoment_ = nullptr;   // [n] scratch
+  SegmentTerms* seg_terms_ = nullptr;  // [s] scratch: shared by both dynamics passes
 
   // score (score.h): model constants, running clip score, and rings of the
   // feet and of the planted-point slide speeds (state: a probe reads them
