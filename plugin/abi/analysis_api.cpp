@@ -268,7 +268,8 @@ plumb_status analysis_create(const plumb_model* model, const plumb_analysis_info
           }
         }
       }
-      if (ok) ok = plumb::analyse_clip_realtime(m, *clip, info->lag_frames, opt.cutoff_hz, g, belt, &h->data, &why);
+      if (ok) ok = plumb::analyse_clip_realtime(m, *clip, info->lag_frames, opt.cutoff_hz, g, belt, in.loop,
+                                                 in.loop_period_s, &h->data, &why);
     } else if (info->measured) {
       if (info->measured->struct_size < sizeof(plumb_measured_forces)) {
         why = "measured.struct_size is too small";

@@ -556,7 +556,7 @@ bool analyse_clip(const Model& model, const ClipInput& clip, const AnalysisOptio
 
 bool analyse_clip_realtime(const Model& model, const plumb_clip_desc& clip, uint32_t lag,
                            double cutoff_hz, const plumb_ground& ground, const Vec3& belt_velocity,
-                           Analysis* out, std::string* error) {
+                           bool loop, double loop_period_s, Analysis* out, std::string* error) {
   const size_t n = model.joint_count();
   const size_t frames = clip.frame_count;
   if (!model.has_body()) {
@@ -646,42 +646,68 @@ bool analyse_clip_realtime(const Model& model, const plumb_clip_desc& clip, uint
   rec.moment_anatomical.assign(frames * n * 3, 0.0);
   rec.contacts.assign(frames * std::max<size_t>(rec.contact_capacity, 1), plumb_contact_reaction{});
 
+  // A loop: one lap before the recorded one, and lag frames of the next
+  // after it (header). Lap k's frame f: time t_f + k P, root r_f + k delta.
+  const size_t m = last - first + 1;
+  double period = 0;
+  Vec3 delta_host = Vec3::Zero();
+  if (loop) {
+    period = loop_period_s > 0 ? loop_period_s : static_cast<double>(m) / rate;
+    std::vector<Vec3> root(m);
+    for (size_t i = 0; i < m; ++i) root[i] = c.position_to_internal(clip.root_translations + 3 * (first + i));
+    bool root_motion = false;
+    delta_host = c.vector_to_host(cycle_displacement(root, &root_motion)) / c.metres_per_unit;
+    // (the summary's filter_kind holds 63 characters)
+    rec.filter_kind = std::string(design.kind == RealtimeKind::kButterworth ? "butterworth-2 causal (real-time)"
+                                                                            : "polynomial, fixed lag (real-time)") +
+                      (root_motion ? ", loop, root motion" : ", loop, in place");
+    a.filter_kind = rec.filter_kind;
+  }
+  const size_t warm = loop ? m : 0, tail = loop ? lag : 0;
   plumb_pose pose{};
   pose.struct_size = sizeof pose;
   pose.joint_count = static_cast<uint32_t>(n);
-  for (size_t f = first; f <= last; ++f) {
-    pose.time_s = clip.times_s[f];
-    for (int d = 0; d < 3; ++d) pose.root_translation[d] = clip.root_translations[3 * f + d];
+  for (size_t k = 0; k < warm + m + tail; ++k) {
+    // Step k: lap (k / m) - 1 when looping (warm-up -1, recorded 0, next 1).
+    const size_t f = first + k % m;
+    const double lap = loop ? static_cast<double>(k / m) - 1.0 : 0.0;
+    pose.time_s = clip.times_s[f] + lap * period;
+    for (int d = 0; d < 3; ++d) pose.root_translation[d] = clip.root_translations[3 * f + d] + lap * delta_host[d];
     pose.rotations = clip.rotations + 4 * f * n;
     pose.translations = clip.translations ? clip.translations + 3 * f * n : nullptr;
-    // Step k describes step k - lag, i.e. clip frame f - lag (once it exists).
-    const size_t described = f >= lag ? f - lag : f;
+    // Step k describes step k - lag: the recorded lap's frame first + (k - lag - warm).
+    const bool records = k >= warm + lag;
+    const size_t described = records ? first + (k - lag - warm) : first;
+    if (loop && k == warm + lag) state->restart_clip_score();  // the score of the recorded lap only
     plumb_frame_result r{};
     r.struct_size = sizeof r;
-    r.joint_capacity = static_cast<uint32_t>(n);
-    r.joint_position_m = &rec.position[3 * n * described];
-    r.joint_orientation = &rec.orientation[4 * n * described];
-    r.joint_velocity_mps = &rec.velocity[3 * n * described];
-    r.joint_angular_velocity_radps = &rec.angular_velocity[3 * n * described];
-    r.joint_force_n = &rec.force[3 * n * described];
-    r.joint_moment_nm = &rec.moment[3 * n * described];
-    r.joint_moment_parent_nm = &rec.moment_parent[3 * n * described];
-    r.joint_moment_anatomical_nm = &rec.moment_anatomical[3 * n * described];
-    r.contacts = rec.contact_capacity ? &rec.contacts[rec.contact_capacity * described] : nullptr;
-    r.contact_capacity = static_cast<uint32_t>(rec.contact_capacity);
+    if (records) {
+      r.joint_capacity = static_cast<uint32_t>(n);
+      r.joint_position_m = &rec.position[3 * n * described];
+      r.joint_orientation = &rec.orientation[4 * n * described];
+      r.joint_velocity_mps = &rec.velocity[3 * n * described];
+      r.joint_angular_velocity_radps = &rec.angular_velocity[3 * n * described];
+      r.joint_force_n = &rec.force[3 * n * described];
+      r.joint_moment_nm = &rec.moment[3 * n * described];
+      r.joint_moment_parent_nm = &rec.moment_parent[3 * n * described];
+      r.joint_moment_anatomical_nm = &rec.moment_anatomical[3 * n * described];
+      r.contacts = rec.contact_capacity ? &rec.contacts[rec.contact_capacity * described] : nullptr;
+      r.contact_capacity = static_cast<uint32_t>(rec.contact_capacity);
+    }
     const plumb_status st = state->step(&pose, &r, false, msg, sizeof msg);
     if (st != PLUMB_OK) {
-      *error = "frame " + std::to_string(f) + ": " + msg;
+      *error = "frame " + std::to_string(f) + (loop ? (lap < 0 ? " (warm-up lap)" : lap > 0 ? " (next lap)" : "") : "") +
+               ": " + msg;
       return false;
     }
-    if (r.frame < 0) continue;  // the first lag steps describe no frame yet
-    const size_t cf = first + static_cast<size_t>(r.frame);
-    if (cf != described) {
-      *error = "internal: step of frame " + std::to_string(f) + " described step " + std::to_string(r.frame);
+    if (!records) continue;  // warm-up, or the first lag steps that describe no frame yet
+    if (r.frame < 0 || static_cast<size_t>(r.frame) != k - lag) {
+      *error = "internal: step " + std::to_string(k) + " described step " + std::to_string(r.frame);
       return false;
     }
-    r.frame = static_cast<int64_t>(cf);  // clip frame (the validator counts steps)
-    rec.result[cf] = r;
+    r.frame = static_cast<int64_t>(described);  // clip frame (the validator counts steps)
+    r.time_s = clip.times_s[described];
+    rec.result[described] = r;
   }
 
   rec.clip_score = state->clip_score();
@@ -695,6 +721,10 @@ bool analyse_clip_realtime(const Model& model, const plumb_clip_desc& clip, uint
   for (int foot = 0; foot < 2; ++foot) a.contacts.contact[foot].assign(last - first + 1, 0);
   a.frame.assign(frames, FrameDynamics{});
   int prev[2] = {-1, -1};
+  if (loop && (rec.result[last].valid & PLUMB_VALID_CONTACT)) {  // a change across the seam is an event at first
+    prev[0] = rec.result[last].left_foot.in_contact ? 1 : 0;
+    prev[1] = rec.result[last].right_foot.in_contact ? 1 : 0;
+  }
   for (size_t f = first; f <= last; ++f) {
     const plumb_frame_result& r = rec.result[f];
     if (!(r.valid & PLUMB_VALID_CONTACT)) continue;

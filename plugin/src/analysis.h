@@ -131,9 +131,15 @@ struct Analysis {
 // validator gives frame t - lag at step t): those frames keep valid = 0.
 // Gait events are the contact-state changes of the results. Create time
 // (allocates); the per-frame work is validator_step's.
+// loop: the included frames are one cycle (PLUMB_CLIP_LOOP; loop_period_s
+// 0 = their count x the mean frame step): the validator steps the cycle once
+// before the recorded lap (times - period, root - the cycle's displacement)
+// and, at lag > 0, the first lag frames of the next lap after it, so that
+// its causal filters start from the cycle's end and the last frames are
+// described; the clip score covers exactly the recorded lap.
 bool analyse_clip_realtime(const Model& model, const plumb_clip_desc& clip, uint32_t lag_frames,
                            double cutoff_hz, const plumb_ground& ground, const Vec3& belt_velocity,
-                           Analysis* out, std::string* error);
+                           bool loop, double loop_period_s, Analysis* out, std::string* error);
 
 // False + *error (what and why) on input that cannot be analysed.
 bool analyse_clip(const Model& model, const ClipInput& clip, const AnalysisOptions& options,

@@ -63,6 +63,9 @@ class MotionState {
   void configure_score(double frame_rate_hz);
   const ClipScoreState& clip_score() const { return clip_.state(); }
   const ClipScoreAccumulator& clip_accumulator() const { return clip_; }
+  // Offline use (a looping clip analysed in real time): start the clip score
+  // afresh, keeping the motion's history (filters, rings, score windows).
+  void restart_clip_score() noexcept { clip_.reset(); }
 
   const Model& model() const { return *model_; }
   int64_t frames_seen() const { return count_; }

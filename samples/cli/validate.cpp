@@ -1138,13 +1138,9 @@ int run_validate(const ValidateArgs& a, const plumb::Library& lib, ClipOutcome* 
     s["excluded_frames"] = ex;
     // Whether the clip was analysed as a cycle, and why (the reader's
     // loop_source); the filter kind says in place or root motion.
-    if (clip.loop && !a.realtime)
+    if (clip.loop)  // real time: the validator steps a lap of warm-up first (docs/inputs.md)
       s["loop"] = {{"treated_as_loop", true}, {"source", clip.loop_source}, {"filter", sum.filter_kind},
                    {"period_frames", frames - clip.excluded_frames.size()}};
-    else if (clip.loop)  // the stepped validator starts at frame 0 as a host would (docs/dynamics.md)
-      s["loop"] = {{"treated_as_loop", false}, {"source", clip.loop_source},
-                   {"note", "real-time mode: the validator is stepped from the first frame; only the offline "
-                            "ground and belt estimate treats the clip as a loop"}};
     else
       s["loop"] = {{"treated_as_loop", false}};
     s["peaks"] = {{"left", {{"vertical_n", sum.peak_vertical_n[0]}}},

@@ -389,3 +389,111 @@ TEST(LoopAnalysis, CesiumManEndFrameAccelerationsWrapAround) {
   EXPECT_LT(err_loop, 0.01 * peak);
   EXPECT_GT(err_plain, 5 * err_loop);
 }
+
+// The real-time pipeline (PLUMB_ANALYSIS_REALTIME) on a loop: the validator
+// steps a lap of warm-up before the recorded one (and, at lag > 0, the next
+// lap's first frames after it), so every frame of the cycle is what a
+// validator stepped through the endless motion gives. Reference: the same
+// cycle repeated three times (times + k T, root + k x the travel per cycle)
+// as an ordinary clip through the same real-time pipeline, its middle lap.
+// Velocities, CoM accelerations and frame scores agree to 1e-9 (ground
+// forces too, trivially: the feet travel with the root, no stance); validity
+// bits equal at every frame. Without the flag the first frames start the
+// causal filter from rest (printed, asserted worse by at least 100 times);
+// at lag 6 the last 6 frames are described too.
+TEST(LoopAnalysis, RealTimeModeStepsTheCycleAsTheEndlessMotion) {
+  Session s;
+  const plumb_core_v1& c = s.core();
+  LoopClip clip(120);
+  const double v = 1.0, amp = 0.02, w = 2 * kPi * 1.0, dt = 1 / kRate;
+  for (size_t k = 0; k < clip.frames; ++k) {
+    clip.root[3 * k + 0] = 100 * v * k * dt;                       // cm
+    clip.root[3 * k + 1] = 95 + 100 * amp * std::sin(w * k * dt);  // cm, up
+  }
+  LoopClip three(3 * clip.frames);
+  for (size_t k = 0; k < three.frames; ++k) {
+    three.root[3 * k + 0] = 100 * v * k * dt;
+    three.root[3 * k + 1] = 95 + 100 * amp * std::sin(w * k * dt);
+  }
+  plumb_model_create_info info = clip.h.info(70);
+  plumb_model* m = nullptr;
+  plumb_message msg{};
+  ASSERT_EQ(c.model_create(&info, &m, &msg), PLUMB_OK) << msg.text;
+  plumb_ground ground{};
+  ground.struct_size = sizeof ground;
+  ground.kind = PLUMB_GROUND_PLANE;
+  ground.normal[1] = 1;  // host Y up, through the origin
+  struct Row {
+    std::vector<double> v;
+    double acc[3], fl[3], fr[3], score;
+    uint32_t valid;
+  };
+  auto run = [&](const plumb_clip_desc& cd, uint32_t lag, std::vector<Row>* rows) {
+    plumb_analysis_info ai{};
+    ai.struct_size = sizeof ai;
+    ai.flags = PLUMB_ANALYSIS_REALTIME;
+    ai.lag_frames = lag;
+    ai.treadmill = PLUMB_TREADMILL_OFF;
+    ai.ground = &ground;
+    plumb_analysis* a = nullptr;
+    plumb_message e{};
+    const plumb_status st = c.analysis_create(m, &ai, &cd, &a, &e);
+    EXPECT_EQ(st, PLUMB_OK) << e.text;
+    if (st != PLUMB_OK) return std::string();
+    plumb_analysis_summary sum{};
+    sum.struct_size = sizeof sum;
+    c.analysis_get_summary(a, &sum);
+    const std::string kind = sum.filter_kind;
+    for (uint32_t f = 0; f < sum.frame_count; ++f) {
+      Row r;
+      r.v.resize(3 * Humanoid::kJoints);
+      plumb_frame_result res{};
+      res.struct_size = sizeof res;
+      res.joint_capacity = Humanoid::kJoints;
+      res.joint_velocity_mps = r.v.data();
+      EXPECT_EQ(c.analysis_get_frame(a, f, &res), PLUMB_OK);
+      for (int d = 0; d < 3; ++d) {
+        r.acc[d] = res.com_acceleration_mps2[d];
+        r.fl[d] = res.left_foot.force_n[d];
+        r.fr[d] = res.right_foot.force_n[d];
+      }
+      r.score = res.score;
+      r.valid = res.valid;
+      rows->push_back(r);
+    }
+    c.analysis_destroy(a);
+    return kind;
+  };
+  for (uint32_t lag : {0u, 6u}) {
+    std::vector<Row> loop, plain, ref;
+    const std::string kind = run(clip.desc(true), lag, &loop);
+    run(clip.desc(false), lag, &plain);
+    run(three.desc(false), lag, &ref);
+    ASSERT_EQ(loop.size(), clip.frames);
+    ASSERT_EQ(ref.size(), three.frames);
+    EXPECT_NE(kind.find(", loop, root motion"), std::string::npos) << kind;
+    double err_loop = 0, err_plain = 0, err_force = 0, err_score = 0;
+    for (size_t k = 0; k < clip.frames; ++k) {
+      const Row& r = ref[clip.frames + k];
+      ASSERT_TRUE(loop[k].valid & PLUMB_VALID_COM_ACCELERATION) << "lag " << lag << " frame " << k;
+      EXPECT_EQ(loop[k].valid, r.valid) << "lag " << lag << " frame " << k;
+      for (int d = 0; d < 3; ++d) {
+        err_loop = std::max(err_loop, std::fabs(loop[k].acc[d] - r.acc[d]));
+        if (k < 10) err_plain = std::max(err_plain, std::fabs(plain[k].acc[d] - r.acc[d]));
+        err_force = std::max({err_force, std::fabs(loop[k].fl[d] - r.fl[d]), std::fabs(loop[k].fr[d] - r.fr[d])});
+      }
+      for (size_t i = 0; i < loop[k].v.size(); ++i) err_loop = std::max(err_loop, std::fabs(loop[k].v[i] - r.v[i]));
+      if (std::isfinite(r.score) || std::isfinite(loop[k].score))
+        err_score = std::max(err_score, std::fabs(loop[k].score - r.score));
+    }
+    std::printf("[figure] real-time loop, lag %u: worst |loop - endless motion| %.3g (velocities m/s, CoM "
+                "acceleration m/s^2), ground force %.3g N, frame score %.3g; no loop, first 10 frames: %.3g m/s^2 "
+                "(bounce %.3g m/s^2)\n",
+                lag, err_loop, err_force, err_score, err_plain, amp * w * w);
+    EXPECT_LT(err_loop, 1e-9 * 100) << lag;  // 1e-9 of the cm-scale inputs, in SI
+    EXPECT_LT(err_force, 1e-6) << lag;
+    EXPECT_LT(err_score, 1e-9) << lag;
+    EXPECT_GT(err_plain, 100 * std::max(err_loop, 1e-12)) << lag;
+  }
+  c.model_destroy(m);
+}

@@ -51,3 +51,13 @@ TEST(LoopCli, LoopFlagOnBvh) {
   EXPECT_EQ(loop["loop"]["source"], "given (--loop)");
   EXPECT_NE(loop["loop"]["filter"].get<std::string>().find("periodic"), std::string::npos);
 }
+
+// --realtime on a detected loop: the stepped validator treats it as a loop
+// too (a lap of warm-up), and says so.
+TEST(LoopCli, RealTimeModeTreatsTheLoopAsALoop) {
+  const json s = summary(kData + "/gltf/CesiumMan.glb --realtime --lag 2", "plumb_loop_cesium_rt");
+  ASSERT_TRUE(s.is_object());
+  EXPECT_EQ(s["loop"]["treated_as_loop"], true);
+  EXPECT_EQ(s["loop"]["filter"], "polynomial, fixed lag (real-time), loop, in place");
+  EXPECT_EQ(s["loop"]["period_frames"], 48);
+}
