@@ -44,17 +44,43 @@ bool score_clip(const Model& model, const Analysis& a, const GroundPlane& declar
   for (size_t f = first; f <= last; ++f)
     foot_points_world(cm, &a.position_m[f * n], &a.orientation[f * n], &feet[2 * f]);
 
+  // A looping clip (the analysis' a.loop): stencils and windows wrap around
+  // the seam, positions one cycle away shifted by the cycle's displacement,
+  // as the analysis' derivatives do. wrap(k): the cycle frame of first + k
+  // for any integer k, and how many cycles away it lies.
+  const size_t m = last - first + 1;
+  const bool loop = a.loop;
+  const Vec3 delta = a.loop_displacement_m;
+  auto wrap = [&](long k, size_t* f) {
+    const long mm = static_cast<long>(m);
+    const long lap = k >= 0 ? k / mm : -((-k + mm - 1) / mm);
+    *f = first + static_cast<size_t>(k - lap * mm);
+    return static_cast<double>(lap);
+  };
+
   // Kinematic noise per frame, then held at its peak over the window (a
   // short fault must empty a window, docs/score.md).
-  const size_t m = last - first + 1;
   std::vector<double> noise(frames, std::nan(""));
   if (m >= 5) {
+    std::vector<Vec3> shifted(loop ? 5 * n : 0);
     for (size_t f = first; f <= last; ++f) {
-      size_t c = f;
-      if (c < first + 2) c = first + 2;
-      if (c + 2 > last) c = last - 2;
       const Vec3* p[5];
-      for (int k = 0; k < 5; ++k) p[k] = &a.position_m[(c - 2 + k) * n];
+      if (loop) {
+        for (int k = 0; k < 5; ++k) {
+          size_t g = 0;
+          const double lap = wrap(static_cast<long>(f - first) + k - 2, &g);
+          p[k] = &a.position_m[g * n];
+          if (lap != 0) {
+            for (size_t j = 0; j < n; ++j) shifted[k * n + j] = a.position_m[g * n + j] + lap * delta;
+            p[k] = &shifted[k * n];
+          }
+        }
+      } else {
+        size_t c = f;
+        if (c < first + 2) c = first + 2;
+        if (c + 2 > last) c = last - 2;
+        for (int k = 0; k < 5; ++k) p[k] = &a.position_m[(c - 2 + k) * n];
+      }
       noise[f] = noise_residual_m(p, n) * 1000.0;
     }
   }
@@ -62,10 +88,20 @@ bool score_clip(const Model& model, const Analysis& a, const GroundPlane& declar
   std::vector<double> noise_held(frames, std::nan(""));
   for (size_t f = first; f <= last; ++f) {
     double peak = std::nan("");
-    const size_t lo = f >= first + w / 2 ? f - w / 2 : first;
-    const size_t hi = std::min(last, f + w / 2);
-    for (size_t k = lo; k <= hi; ++k)
+    auto take = [&](size_t k) {
       if (std::isfinite(noise[k]) && !(noise[k] <= peak)) peak = noise[k];
+    };
+    if (loop) {
+      for (long k = -(w / 2); k <= w / 2; ++k) {
+        size_t g = 0;
+        wrap(static_cast<long>(f - first) + k, &g);
+        take(g);
+      }
+    } else {
+      const size_t lo = f >= first + w / 2 ? f - w / 2 : first;
+      const size_t hi = std::min(last, f + w / 2);
+      for (size_t k = lo; k <= hi; ++k) take(k);
+    }
     noise_held[f] = peak;
   }
 
@@ -74,6 +110,21 @@ bool score_clip(const Model& model, const Analysis& a, const GroundPlane& declar
   const int half = std::max(1, static_cast<int>(std::lround(kSkateHalfBaseS * a.rate_hz)));
   std::vector<double> slide(frames, std::nan(""));
   for (size_t f = first; f <= last; ++f) {
+    if (loop && m > static_cast<size_t>(2 * half)) {
+      FootWorld ends[2][2];  // [before, after][foot], one cycle away shifted
+      for (int e = 0; e < 2; ++e) {
+        size_t g = 0;
+        const double lap = wrap(static_cast<long>(f - first) + (e ? half : -half), &g);
+        for (int ft = 0; ft < 2; ++ft) {
+          ends[e][ft] = feet[2 * g + ft];
+          for (int p = 0; p < 3; ++p)
+            if (cm.foot[ft].has(static_cast<FootPoint>(p))) ends[e][ft].p[p] += lap * delta;
+        }
+      }
+      slide[f] = planted_slide_speed(cm, sm, &feet[2 * f], ends[0], ends[1], 2 * half * dt, est,
+                                     a.contacts.rest_level_m, belt, a.frame[f].in_contact);
+      continue;
+    }
     const size_t i0 = f >= first + half ? f - half : first;
     const size_t i1 = std::min(last, f + half);
     if (i1 <= i0) continue;
@@ -167,9 +218,18 @@ bool score_clip(const Model& model, const Analysis& a, const GroundPlane& declar
     }
     if (std::isfinite(slide[f])) {
       double sum = 0;
-      const size_t lo = f + 1 >= first + skate_frames ? f + 1 - skate_frames : first;
-      for (size_t k = lo; k <= f; ++k)
-        if (std::isfinite(slide[k])) sum += slide[k] * dt;
+      if (loop) {  // the last skate_frames frames, over the seam (at most one cycle)
+        const long back = std::min<long>(skate_frames, static_cast<long>(m));
+        for (long k = 1 - back; k <= 0; ++k) {
+          size_t g = 0;
+          wrap(static_cast<long>(f - first) + k, &g);
+          if (std::isfinite(slide[g])) sum += slide[g] * dt;
+        }
+      } else {
+        const size_t lo = f + 1 >= first + skate_frames ? f + 1 - skate_frames : first;
+        for (size_t k = lo; k <= f; ++k)
+          if (std::isfinite(slide[k])) sum += slide[k] * dt;
+      }
       CriterionValue& c = fs.c[PLUMB_CRITERION_FOOT_SKATING];
       c.assessable = true;
       c.value = sum * 1000.0;

@@ -497,3 +497,52 @@ TEST(LoopAnalysis, RealTimeModeStepsTheCycleAsTheEndlessMotion) {
   }
   c.model_destroy(m);
 }
+
+// The clip score wraps its stencils and windows over the seam too. A "loop"
+// that does not close: the root bounces 5 cm as cos over 1.5 periods, so it
+// jumps 10 cm (cos 0 = 1 after cos 3 pi = -1) between the last frame and the
+// first. With the flag the kinematic_noise residual at the seam is that of a
+// step h = 10 cm under the fourth difference (1, -4, 6, -4, 1) / sqrt(70):
+// at most |6 - 4 + 1| h = 3 h, 35.9 mm (the residual is held at its peak
+// over the window, so the end frames show it; the smooth bounce adds < 0.01
+// mm); without the flag the stencils are clamped inside and the seam unseen.
+TEST(LoopAnalysis, ClipScoreSeesAPopAtTheSeam) {
+  Session s;
+  const plumb_core_v1& c = s.core();
+  LoopClip clip(120);
+  const double amp = 0.05, dt = 1 / kRate, w = 2 * kPi * 1.5 / (clip.frames * dt);
+  for (size_t k = 0; k < clip.frames; ++k) clip.root[3 * k + 1] = 95 + 100 * amp * std::cos(w * k * dt);
+  plumb_model_create_info info = clip.h.info(70);
+  plumb_model* m = nullptr;
+  plumb_message msg{};
+  ASSERT_EQ(c.model_create(&info, &m, &msg), PLUMB_OK) << msg.text;
+  auto noise = [&](bool loop, std::vector<double>* out) {
+    plumb_analysis* a = nullptr;
+    plumb_message e{};
+    const plumb_clip_desc cd = clip.desc(loop);
+    ASSERT_EQ(c.analysis_create(m, nullptr, &cd, &a, &e), PLUMB_OK) << e.text;
+    for (uint32_t f = 0; f < clip.frames; ++f) {
+      plumb_frame_result r{};
+      r.struct_size = sizeof r;
+      ASSERT_EQ(c.analysis_get_frame(a, f, &r), PLUMB_OK);
+      const plumb_criterion_score& k = r.criteria[PLUMB_CRITERION_KINEMATIC_NOISE];
+      out->push_back(k.assessable ? k.value : std::nan(""));
+    }
+    c.analysis_destroy(a);
+  };
+  std::vector<double> loop, plain;
+  noise(true, &loop);
+  noise(false, &plain);
+  ASSERT_EQ(loop.size(), clip.frames);
+  const double step_mm = 3 * 2 * amp / std::sqrt(70.0) * 1000;
+  const double seam_loop = std::max(loop.front(), loop.back());
+  const double seam_plain = std::max(plain.front(), plain.back());
+  const double middle = loop[clip.frames / 2];
+  std::printf("[figure] pop of %.0f mm at the seam: kinematic_noise at the end frames %.2f mm (loop) vs %.3f mm "
+              "(no loop); mid-cycle %.3f mm; expected %.1f mm\n",
+              2 * amp * 1000, seam_loop, seam_plain, middle, step_mm);
+  EXPECT_NEAR(seam_loop, step_mm, 0.5);
+  EXPECT_LT(seam_plain, 1.0);
+  EXPECT_LT(middle, 1.0);
+  c.model_destroy(m);
+}
