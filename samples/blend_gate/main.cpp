@@ -160,21 +160,6 @@ double ground_height_m(const plumb::Library& lib, const plumb::Model& model, con
   return sum.ground_height_m;
 }
 
-// Slerp from a to b along the arc their signs give (the longer one when
-// a . b < 0; Eigen's slerp always takes the shorter).
-Quat slerp_along(const Quat& a, const Quat& b, double w) {
-  const double d = std::clamp(a.coeffs().dot(b.coeffs()), -1.0, 1.0);
-  const double theta = std::acos(d);
-  const double s = std::sin(theta);
-  Quat q;
-  if (s < 1e-9) {
-    q.coeffs() = (1 - w) * a.coeffs() + w * b.coeffs();
-  } else {
-    q.coeffs() = std::sin((1 - w) * theta) / s * a.coeffs() + std::sin(w * theta) / s * b.coeffs();
-  }
-  return q.normalized();
-}
-
 double schedule(const Args& a, double t, double duration) {
   const double x = duration > 0 ? std::clamp(t / duration, 0.0, 1.0) : 0;
   if (a.schedule == "constant") return a.weight;
@@ -275,7 +260,7 @@ int run(const Args& args) {
     }
     oc.root_translation[f] = r;
     for (size_t j = 0; j < n; ++j)
-      oc.rotations[f * n + j] = slerp_along(a.clip.rotations[f * n + j], qb_arc[f * n + j], w);
+      oc.rotations[f * n + j] = plumb_io::slerp_along(a.clip.rotations[f * n + j], qb_arc[f * n + j], w);
   };
   auto probe = [&](size_t f, double w) {
     put(f, w);

@@ -154,21 +154,6 @@ void add_noise(Motion* m, double sigma_m, uint64_t seed) {
 // Frame-by-frame blend of a (weight 1 - w) and b (weight w), b's horizontal
 // root moved so that it starts where a starts. Frame f of b is taken at a's
 // time f / rate_a (b resampled when its rate differs).
-// Slerp from a to b along the arc their signs give (the longer one when
-// a . b < 0), unlike Eigen's slerp, which always takes the shorter.
-Quat slerp_along(const Quat& a, const Quat& b, double w) {
-  const double d = std::clamp(a.coeffs().dot(b.coeffs()), -1.0, 1.0);
-  const double theta = std::acos(d);
-  const double s = std::sin(theta);
-  Quat q;
-  if (s < 1e-9) {
-    q.coeffs() = (1 - w) * a.coeffs() + w * b.coeffs();
-  } else {
-    q.coeffs() = std::sin((1 - w) * theta) / s * a.coeffs() + std::sin(w * theta) / s * b.coeffs();
-  }
-  return q.normalized();
-}
-
 Motion blend(const Motion& a, const Motion& b, size_t b_first_frame, double w) {
   Motion out = a;
   plumb_io::Clip& o = out.clip;
@@ -212,7 +197,7 @@ Motion blend(const Motion& a, const Motion& b, size_t b_first_frame, double w) {
       const Quat rel = qa.conjugate() * qbj;
       if (f == 0 ? qa.dot(qbj) < 0 : rel.coeffs().dot(prev_rel[j].coeffs()) < 0) qbj.coeffs() = -qbj.coeffs();
       prev_rel[j] = qa.conjugate() * qbj;
-      o.rotations[f * n + j] = slerp_along(qa, qbj, w);
+      o.rotations[f * n + j] = plumb_io::slerp_along(qa, qbj, w);
       if (!o.translations.empty() && !cb.translations.empty())
         o.translations[f * n + j] = (1 - w) * ca.translations[f * n + j] + w * tb[j] * scale;
     }

@@ -95,4 +95,10 @@ struct Motion {
   std::vector<Diagnostic> warnings;
 };
 
+// Slerp from a to b (weight w in [0, 1]) along the arc their signs give: the
+// longer one when a . b < 0, unlike Eigen's slerp, which always takes the
+// shorter; a caller keeps the signs continuous in time to blend without
+// flips. Normalised.
+Quat slerp_along(const Quat& a, const Quat& b, double w);
+
 }  // namespace plumb_io
