@@ -12,6 +12,10 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libmujoco-dev libmujoco-samples
   chromium
+  # scripts/sanitizers.sh: clang for the ASan+UBSan tree and libFuzzer; the
+  # sanitizer and libFuzzer runtimes (libclang_rt.*) are in libclang-rt-dev,
+  # only a recommendation of clang's, so named here.
+  clang libclang-rt-dev
 )
 # The report (report/): node and npm, Debian's only if none is installed.
 command -v node >/dev/null 2>&1 || packages+=(nodejs)
