@@ -31,6 +31,9 @@ if(PLUMB_SANITIZE STREQUAL "thread")
 elseif(PLUMB_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -g -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # A C host (tests/abi c_host, samples/minimal) that loads the instrumented
+  # C++ plugin needs clang's C++ part of UBSan (__ubsan_vptr_type_cache).
+  add_link_options("$<$<AND:$<LINK_LANGUAGE:C>,$<C_COMPILER_ID:Clang>>:-fsanitize-link-c++-runtime;-lstdc++>")
 elseif(NOT PLUMB_SANITIZE STREQUAL "")
   message(FATAL_ERROR "PLUMB_SANITIZE must be empty, thread or address (got '${PLUMB_SANITIZE}')")
 endif()

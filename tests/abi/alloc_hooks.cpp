@@ -37,6 +37,20 @@ void* raw_malloc(size_t n) { return __libc_malloc(n); }
 void raw_free(void* p) { __libc_free(p); }
 }  // namespace alloc_hooks
 
+// Under AddressSanitizer the process's malloc is ASan's, and ASan's
+// interceptors (strdup, operator new, ...) hand out blocks that a glibc free
+// would corrupt: the replacements are left out there and nothing is counted
+// (scripts/sanitizers.sh leaves the counting tests out of the ASan tree).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define PLUMB_ALLOC_HOOKS_OFF 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__)
+#define PLUMB_ALLOC_HOOKS_OFF 1
+#endif
+
+#ifndef PLUMB_ALLOC_HOOKS_OFF
 extern "C" {
 void* malloc(size_t n) {
   note();
@@ -67,3 +81,4 @@ int posix_memalign(void** out, size_t a, size_t n) {
   return 0;
 }
 }
+#endif  // PLUMB_ALLOC_HOOKS_OFF
