@@ -11,6 +11,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::istringstream in(std::string(reinterpret_cast<const char*>(data), size));
-  PLUMB_FUZZ_EXPECT_INPUT_ERRORS(plumb_io::parse_opensim_table(in, "fuzz.mot"));
+  // --compare-plates reads a GRF .mot as plates (column groups found by name).
+  PLUMB_FUZZ_EXPECT_INPUT_ERRORS(plumb_io::grf_plates_from_table(plumb_io::parse_opensim_table(in, "fuzz.mot")));
   return 0;
 }

@@ -1,16 +1,24 @@
 #!/bin/sh
 # libFuzzer targets (fuzz/) in build-asan (clang, ASan + UBSan, coverage).
-#   scripts/fuzz.sh [SECONDS]   run each target SECONDS (default 20) on a
+#   scripts/fuzz.sh [SECONDS]   run each target SECONDS (default 15) on a
 #                               corpus seeded with the bundled files
 # A crash leaves its input as build-asan/fuzz-out/<target>/crash-*; the script
 # then fails. Corpora (build-asan/fuzz-corpus/<target>) grow across runs.
-# Expects build-asan configured by scripts/sanitizers.sh.
+# Nothing is written outside build-asan. Expects build-asan configured by
+# scripts/sanitizers.sh (clang, PLUMB_SANITIZE=address, PLUMB_BUILD_FUZZ=ON).
 set -eu
 cd "$(dirname "$0")/.."
-seconds="${1:-20}"
+seconds="${1:-15}"
 tree=build-asan
 targets="fuzz_bvh fuzz_trc fuzz_c3d fuzz_opensim fuzz_gltf fuzz_json fuzz_step"
+if ! grep -q '^PLUMB_BUILD_FUZZ:BOOL=ON' "$tree/CMakeCache.txt" 2>/dev/null; then
+  echo "fuzz.sh: $tree is not a fuzzing tree; run scripts/sanitizers.sh (it configures it)" >&2
+  exit 2
+fi
 cmake --build "$tree" -j"$(nproc)" --target $targets
+# Leaks count as findings; a UBSan report aborts (-fno-sanitize-recover).
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 
 seed() {  # seed TARGET FILE... : copy the files into the target's corpus
   t="$1"; shift
@@ -40,7 +48,9 @@ for t in $targets; do
        >"$tree/fuzz-out/$t.log" 2>&1; then
     echo "$t: FAILED (see $tree/fuzz-out/$t.log)"; tail -40 "$tree/fuzz-out/$t.log"; status=1
   else
-    echo "$t: $(grep -E '^#[0-9]+.*(DONE|pulse|NEW|REDUCE)' "$tree/fuzz-out/$t.log" | tail -1)"
+    # The last status line (executions, cov, ft, corpus) and the run's totals.
+    echo "$t: $(grep -E '^#[0-9]+' "$tree/fuzz-out/$t.log" | tail -1) |" \
+      "$(grep -E '^stat::(number_of_executed_units|peak_rss_mb)' "$tree/fuzz-out/$t.log" | tr '\n' ' ')"
   fi
 done
 exit $status
