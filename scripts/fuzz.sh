@@ -37,6 +37,7 @@ for f in adapters/markers_model/examples/*.json tests/data/markers_model/*.json;
   { printf '\002'; cat "$f"; } > "$tree/fuzz-corpus/fuzz_json/seed-markers-$(basename "$f")"
 done
 seed fuzz_step tests/data/fuzz/step_*.bin  # raw pose bytes: inputs that once crashed
+seed fuzz_json tests/data/fuzz/json_*.bin  # selector byte + text: inputs that once crashed
 
 status=0
 for t in $targets; do

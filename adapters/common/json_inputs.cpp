@@ -27,6 +27,10 @@ nlohmann::json parse_text(const std::string& text, const std::string& path) {
     size_t line = 1;
     for (size_t i = 0; i < e.byte && i < text.size(); ++i) line += text[i] == '\n';
     throw InputError(path, line, std::string("not valid JSON: ") + e.what());
+  } catch (const nlohmann::json::exception& e) {
+    // The parser's other errors, e.g. out_of_range.406 for a number beyond
+    // double ("1E11111"; found by fuzz/fuzz_json).
+    throw InputError(path, 0, std::string("not valid JSON: ") + e.what());
   }
 }
 

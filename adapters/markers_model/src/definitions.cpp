@@ -191,7 +191,7 @@ Definitions parse_definitions(const std::string& text, const std::string& name) 
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number beyond double
     throw InputError(name, 0, std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) throw InputError(name, 0, "a definition file is a JSON object");

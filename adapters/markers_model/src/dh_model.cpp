@@ -84,7 +84,7 @@ DhModel parse_dh_model(const std::string& text, const std::string& name) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number beyond double
     throw InputError(name, 0, std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) rd.fail("(top)", "a modified-DH model file is a JSON object");
