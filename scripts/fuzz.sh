@@ -26,7 +26,7 @@ seed() {  # seed TARGET FILE... : copy the files into the target's corpus
   for f in "$@"; do cp "$f" "$tree/fuzz-corpus/$t/seed-$(basename "$f")"; done
 }
 seed fuzz_bvh tests/data/bvh/*.bvh
-seed fuzz_trc tests/data/markers/*.trc
+seed fuzz_trc tests/data/markers/*.trc tests/data/fuzz/trc_*.trc
 seed fuzz_c3d tests/data/markers/*.c3d
 seed fuzz_opensim tests/data/markers/*.mot tests/data/markers/*.sto
 seed fuzz_gltf tests/data/gltf/*.glb tests/data/gltf/*.gltf

@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <fstream>
+#include <iomanip>
+#include <limits>
 #include <map>
+#include <sstream>
 
 #include "text_util.h"
 
@@ -101,8 +104,15 @@ MarkerData parse_trc(std::istream& in, const std::string& name) {
     }
   }
   const size_t n = md.labels.size();
-  if (num_markers >= 0 && static_cast<size_t>(num_markers) != n)
-    warn(labels_line, "NumMarkers says " + std::to_string(static_cast<long long>(num_markers)) + " but the file labels " +
+  // Header counts are compared and printed as the doubles they were read as:
+  // casting one beyond size_t (NumMarkers 4.5e19, found by fuzz_trc) is UB.
+  const auto as_text = [](double v) {
+    std::ostringstream os;
+    os << std::setprecision(17) << v;
+    return os.str();
+  };
+  if (num_markers >= 0 && num_markers != static_cast<double>(n))
+    warn(labels_line, "NumMarkers says " + as_text(num_markers) + " but the file labels " +
                           std::to_string(n) + " markers: using the labels");
 
   // 5. X1 Y1 Z1 row.
@@ -132,7 +142,9 @@ MarkerData parse_trc(std::istream& in, const std::string& name) {
       throw InputError(name, lineno, "Frame# '" + trim(cells[0]) + "' is not a number");
     if (!trim(cells[1]).empty() && !detail::parse_number(cells[1], &t))
       throw InputError(name, lineno, "Time '" + trim(cells[1]) + "' is not a number");
-    if (md.times_s.empty()) md.first_frame = frame_no >= 0 ? static_cast<size_t>(frame_no) : 0;
+    if (md.times_s.empty())  // a Frame# beyond size_t (or NaN) counts as 0, like a negative one
+      md.first_frame = frame_no >= 0 && frame_no < static_cast<double>(std::numeric_limits<size_t>::max())
+                           ? static_cast<size_t>(frame_no) : 0;
     if (std::isnan(t)) t = md.rate_hz > 0 ? static_cast<double>(md.times_s.size()) / md.rate_hz : NAN;
     md.times_s.push_back(t);
     for (size_t m = 0; m < n; ++m) {
@@ -154,8 +166,8 @@ MarkerData parse_trc(std::istream& in, const std::string& name) {
       md.positions.push_back(p);
     }
   }
-  if (num_frames >= 0 && static_cast<size_t>(num_frames) != md.times_s.size())
-    warn(values_line, "NumFrames says " + std::to_string(static_cast<long long>(num_frames)) + " but the file has " +
+  if (num_frames >= 0 && num_frames != static_cast<double>(md.times_s.size()))
+    warn(values_line, "NumFrames says " + as_text(num_frames) + " but the file has " +
                           std::to_string(md.times_s.size()) + " frame rows: using the rows");
   if (!(md.rate_hz > 0) && md.times_s.size() >= 2) {
     double dt = (md.times_s.back() - md.times_s.front()) / static_cast<double>(md.times_s.size() - 1);
