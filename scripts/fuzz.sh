@@ -28,7 +28,7 @@ seed() {  # seed TARGET FILE... : copy the files into the target's corpus
 seed fuzz_bvh tests/data/bvh/*.bvh
 seed fuzz_trc tests/data/markers/*.trc tests/data/fuzz/trc_*.trc
 seed fuzz_c3d tests/data/markers/*.c3d
-seed fuzz_opensim tests/data/markers/*.mot tests/data/markers/*.sto
+seed fuzz_opensim tests/data/markers/*.mot tests/data/markers/*.sto tests/data/fuzz/mot_*.mot
 seed fuzz_gltf tests/data/gltf/*.glb tests/data/gltf/*.gltf
 seed fuzz_json fuzz/seeds/*.json
 # The marker definitions: the reader's selector byte (2) before the text.

@@ -1,7 +1,8 @@
-// TRC header counts and frame numbers beyond size_t: the reader cast them to
-// size_t / long long, undefined behaviour that UBSan caught in fuzz/fuzz_trc
-// (input kept in tests/data/fuzz/trc_huge_num_markers.trc). They are now
-// compared and printed as the doubles they were read as.
+// TRC and OpenSim (MOT/STO) header counts and frame numbers beyond size_t:
+// the readers cast them to size_t / long long, undefined behaviour that UBSan
+// caught in fuzz/fuzz_trc and fuzz/fuzz_opensim (inputs kept in
+// tests/data/fuzz). They are now compared and printed as the doubles they
+// were read as.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -9,6 +10,7 @@
 #include <string>
 
 #include <plumb_io/motion.h>
+#include <plumb_io/opensim_table.h>
 #include <plumb_io/trc.h>
 
 namespace {
@@ -53,6 +55,36 @@ TEST(HostileTrc, TheFuzzInputReadsOrIsAnInputError) {
   try {
     const plumb_io::MarkerData md = plumb_io::parse_trc(in, "trc_huge_num_markers.trc");
     EXPECT_TRUE(warned(md, "NumMarkers says 4.46666666666666")) << md.warnings.size();
+  } catch (const plumb_io::InputError& e) {
+    EXPECT_FALSE(e.message().empty());
+  }
+}
+
+TEST(HostileOpenSim, CountsBeyondSizeTAreWarnedWithTheirValue) {
+  std::string text = slurp("markers/subject01_walk1_grf.mot");
+  ASSERT_FALSE(text.empty());
+  for (const char* key : {"nRows=1501", "nColumns=19"}) {
+    const size_t at = text.find(key);
+    ASSERT_NE(at, std::string::npos) << key;
+    text.replace(at, std::string(key).size(), std::string(key).substr(0, std::string(key).find('=') + 1) + "1e30");
+  }
+  std::istringstream in(text);
+  const plumb_io::OpenSimTable t = plumb_io::parse_opensim_table(in, "huge_counts.mot");
+  EXPECT_EQ(t.columns.size(), 19u);
+  EXPECT_EQ(t.row_count(), 1501u);
+  auto has = [&](const std::string& w) {
+    for (const auto& d : t.warnings)
+      if (d.message.find(w) != std::string::npos) return true;
+    return false;
+  };
+  EXPECT_TRUE(has("header declares 1e+30 columns but the labels row has 19"));
+  EXPECT_TRUE(has("header declares 1e+30 rows but the file has 1501"));
+}
+
+TEST(HostileOpenSim, TheFuzzInputReadsOrIsAnInputError) {
+  std::istringstream in(slurp("fuzz/mot_huge_ncolumns.mot"));
+  try {
+    plumb_io::parse_opensim_table(in, "mot_huge_ncolumns.mot");
   } catch (const plumb_io::InputError& e) {
     EXPECT_FALSE(e.message().empty());
   }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 
 #include "text_util.h"
@@ -120,8 +121,15 @@ OpenSimTable parse_opensim_table(std::istream& in, const std::string& name) {
     break;
   }
   if (labels_line == 0) throw InputError(name, lineno, "no column labels after endheader");
-  if (declared_cols >= 0 && static_cast<size_t>(declared_cols) != t.columns.size())
-    t.warnings.push_back({name, cols_line, "header declares " + std::to_string(static_cast<long long>(declared_cols)) +
+  // nColumns/nRows are compared and printed as the doubles they were read as:
+  // casting one beyond size_t (nColumns 1.9e58, found by fuzz_opensim) is UB.
+  const auto as_text = [](double v) {
+    std::ostringstream os;
+    os << std::setprecision(17) << v;
+    return os.str();
+  };
+  if (declared_cols >= 0 && declared_cols != static_cast<double>(t.columns.size()))
+    t.warnings.push_back({name, cols_line, "header declares " + as_text(declared_cols) +
                                                " columns but the labels row has " +
                                                std::to_string(t.columns.size())});
   t.data.assign(t.columns.size(), {});
@@ -139,8 +147,8 @@ OpenSimTable parse_opensim_table(std::istream& in, const std::string& name) {
       t.data[c].push_back(v);
     }
   }
-  if (declared_rows >= 0 && static_cast<size_t>(declared_rows) != t.row_count())
-    t.warnings.push_back({name, rows_line, "header declares " + std::to_string(static_cast<long long>(declared_rows)) +
+  if (declared_rows >= 0 && declared_rows != static_cast<double>(t.row_count()))
+    t.warnings.push_back({name, rows_line, "header declares " + as_text(declared_rows) +
                                                " rows but the file has " + std::to_string(t.row_count()) +
                                                ": using the rows"});
   return t;
