@@ -34,11 +34,9 @@ cmake --build build-asan -j"$jobs"
 #  * RealTime.DynamicsAllocateNothing: it counts mallocs through
 #    tests/abi/alloc_hooks.cpp, whose malloc replacement is off under ASan
 #    (it would free ASan's blocks with glibc's free), so it would count nothing.
-#  * bvh.BvhFiles.ParsesTheLargestFileFast: a time limit for the Release
-#    build (100 ms); under ASan it took 260 ms.
 #  * install.out_of_tree: it builds hosts out of tree with the default compiler
 #    and no sanitizer, which cannot load an ASan-instrumented plugin.
-ASAN_EXCLUDE='^(Memory\.(RealTimeCallsNeverAllocate|EverythingGoesThroughTheHostAllocator|FailingAllocatorGivesOutOfMemory)|RealTime\.DynamicsAllocateNothing|bvh\.BvhFiles\.ParsesTheLargestFileFast|install\.out_of_tree)$'
+ASAN_EXCLUDE='^(Memory\.(RealTimeCallsNeverAllocate|EverythingGoesThroughTheHostAllocator|FailingAllocatorGivesOutOfMemory)|RealTime\.DynamicsAllocateNothing|install\.out_of_tree)$'
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1:check_initialization_order=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 ctest --test-dir build-asan --output-on-failure -j"$jobs" -E "$ASAN_EXCLUDE"

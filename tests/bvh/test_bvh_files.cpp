@@ -182,21 +182,16 @@ TEST(BvhFiles, MixedLineEndingsGiveTheSameMotionAsLf) {
     ASSERT_EQ(a.clip.rotations[i].coeffs(), b.clip.rotations[i].coeffs());
 }
 
-#ifdef NDEBUG
-TEST(BvhFiles, ParsesTheLargestFileFast) {
-  std::ifstream f(data("boxing_toes.bvh"), std::ios::binary);  // 2.7 MB
+// The largest bundled file (2.7 MB, 3 070 frames) reads whole. How fast is
+// a benchmark's question (bench/: BM_BvhParse, MB/s), not a unit test's.
+TEST(BvhFiles, ParsesTheLargestFile) {
+  std::ifstream f(data("boxing_toes.bvh"), std::ios::binary);
   std::stringstream ss;
   ss << f.rdbuf();
   const std::string text = ss.str();
-  double best_ms = 1e9;
-  for (int r = 0; r < 3; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const Motion m = plumb_io::parse_bvh(text, "boxing");
-    const auto t1 = std::chrono::steady_clock::now();
-    ASSERT_EQ(m.clip.frame_count(), 3070u);
-    best_ms = std::min(best_ms, std::chrono::duration<double, std::milli>(t1 - t0).count());
-  }
-  RecordProperty("parse_ms", std::to_string(best_ms));
-  EXPECT_LT(best_ms, 100.0);
+  ASSERT_GT(text.size(), 2u << 20);
+  const Motion m = plumb_io::parse_bvh(text, "boxing");
+  ASSERT_EQ(m.clip.frame_count(), 3070u);
+  ASSERT_EQ(m.clip.rotations.size(), m.clip.frame_count() * m.skeleton.joint_count());
+  for (const auto& q : m.clip.rotations) ASSERT_NEAR(q.norm(), 1.0, 1e-9);
 }
-#endif
