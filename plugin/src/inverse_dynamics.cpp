@@ -19,6 +19,49 @@ Vec3 rotational_term(const Mat3& rotation, const Mat3& inertia_local, const Vec3
   return rotation * (inertia_local * wdot_local + w_local.cross(inertia_local * w_local));
 }
 
+// One segment's terms (SegmentTerms) from the motion: its CoM offset from
+// the joint centre, m (a - g), and I w' + w x I w.
+SegmentTerms segment_term(const Model& m, size_t k, const Quat* rot, const Vec3* w, const Vec3* wdot,
+                          const Vec3* acc, const Vec3& g) {
+  const int32_t j = m.segment_joint[k];
+  const Mat3 R = rot[j].toRotationMatrix();
+  SegmentTerms t;
+  t.com_offset_m = R * m.segment_com_local_m[k];
+  t.force_n = m.segment_mass_kg[k] * (acc[k] - g);
+  t.rotational_nm = rotational_term(R, m.body.segments[k].inertia_local_kgm2, w[j], wdot[j]);
+  return t;
+}
+
+// The demanded external wrench from each segment's terms, term(k). One pass,
+// moments about the root o (near the body: no cancellation), then moved to
+// G: sum (c - G) x f = sum (c - o) x f + (o - G) x sum f. The force is
+// m (a - g) rather than m a: identical about G (sum m (c - G) = 0), and it
+// keeps the moment consistent with the joint pass when G is inexact.
+template <class Term>
+Wrench demanded_from_terms(const Model& m, const Vec3* pos, const Term& term, double* mass_kg) {
+  Wrench out;
+  out.point_m = pos[0];
+  const size_t s = m.segment_joint.size();
+  const Vec3 o = pos[0];
+  double mass = 0;
+  Vec3 weighted = Vec3::Zero(), moment_o = Vec3::Zero();
+  for (size_t k = 0; k < s; ++k) {
+    const int32_t j = m.segment_joint[k];
+    const SegmentTerms t = term(k);
+    const Vec3 c = pos[j] + t.com_offset_m;
+    weighted += m.segment_mass_kg[k] * c;
+    mass += m.segment_mass_kg[k];
+    out.force_n += t.force_n;
+    moment_o += t.rotational_nm + (c - o).cross(t.force_n);
+  }
+  if (!(mass > 0)) return Wrench{Vec3::Zero(), Vec3::Zero(), pos[0]};
+  const Vec3 G = weighted / mass;
+  out.point_m = G;
+  out.moment_nm = moment_o + (o - G).cross(out.force_n);
+  if (mass_kg) *mass_kg = mass;
+  return out;
+}
+
 }  // namespace
 
 bool InverseDynamicsJob::Validate() const {
@@ -55,24 +98,14 @@ bool InverseDynamicsJob::Run() const {
   }
   // Each body's own terms, about its joint centre.
   const size_t s = m.segment_joint.size();
-  if (shared_terms) {
-    for (size_t k = 0; k < s; ++k) {
-      const int32_t j = m.segment_joint[k];
-      const SegmentTerms& t = shared_terms[k];
-      F[j] += t.force_n;
-      M[j] += t.rotational_nm + t.com_offset_m.cross(t.force_n);
-    }
-  } else {
-    for (size_t k = 0; k < s; ++k) {
-      const int32_t j = m.segment_joint[k];
-      const Mat3 R = joint_orientation[j].toRotationMatrix();
-      const Vec3 r = R * m.segment_com_local_m[k];  // CoM − joint centre
-      const Vec3 f = m.segment_mass_kg[k] * (segment_com_acceleration_m_s2[k] - gravity_m_s2);
-      F[j] += f;
-      M[j] += rotational_term(R, m.body.segments[k].inertia_local_kgm2, angular_velocity_rad_s[j],
-                              angular_acceleration_rad_s2[j]) +
-              r.cross(f);
-    }
+  for (size_t k = 0; k < s; ++k) {
+    const int32_t j = m.segment_joint[k];
+    const SegmentTerms t = shared_terms ? shared_terms[k]
+                                        : segment_term(m, k, joint_orientation, angular_velocity_rad_s,
+                                                       angular_acceleration_rad_s2,
+                                                       segment_com_acceleration_m_s2, gravity_m_s2);
+    F[j] += t.force_n;
+    M[j] += t.rotational_nm + t.com_offset_m.cross(t.force_n);
   }
   // External wrenches where they act (they help: subtract).
   for (size_t c = 0; c < contact_count; ++c) {
@@ -93,80 +126,34 @@ bool InverseDynamicsJob::Run() const {
 Wrench demanded_external_wrench(const Model& m, const Vec3* pos, const Quat* rot, const Vec3* w,
                                 const Vec3* wdot, const Vec3* acc, const Vec3& g,
                                 double* mass_kg) {
-  Wrench out;
   if (mass_kg) *mass_kg = 0;
-  if (m.joint_count() == 0 || !pos) return out;
-  out.point_m = pos[0];
-  const size_t s = m.segment_joint.size();
-  if (s == 0 || !body_consistent(m) || !rot || !w || !wdot || !acc) return out;
-  // One pass, moments about the root o (near the body: no cancellation),
-  // then moved to G: Σ (c − G) × f = Σ (c − o) × f + (o − G) × Σ f.
-  const Vec3 o = pos[0];
-  double mass = 0;
-  Vec3 weighted = Vec3::Zero(), moment_o = Vec3::Zero();
-  for (size_t k = 0; k < s; ++k) {
-    const int32_t j = m.segment_joint[k];
-    const Mat3 R = rot[j].toRotationMatrix();
-    const Vec3 c = pos[j] + R * m.segment_com_local_m[k];
-    weighted += m.segment_mass_kg[k] * c;
-    mass += m.segment_mass_kg[k];
-    // (a − g) rather than a: identical about G (Σ m (c − G) = 0), and it
-    // keeps the moment consistent with the joint pass when G is inexact.
-    const Vec3 f = m.segment_mass_kg[k] * (acc[k] - g);
-    out.force_n += f;
-    moment_o += rotational_term(R, m.body.segments[k].inertia_local_kgm2, w[j], wdot[j]) +
-                (c - o).cross(f);
+  if (m.joint_count() == 0 || !pos) return Wrench{};
+  if (m.segment_joint.empty() || !body_consistent(m) || !rot || !w || !wdot || !acc) {
+    Wrench out;
+    out.point_m = pos[0];
+    return out;
   }
-  if (!(mass > 0)) return Wrench{Vec3::Zero(), Vec3::Zero(), pos[0]};
-  const Vec3 G = weighted / mass;
-  out.point_m = G;
-  out.moment_nm = moment_o + (o - G).cross(out.force_n);
-  if (mass_kg) *mass_kg = mass;
-  return out;
+  return demanded_from_terms(m, pos, [&](size_t k) { return segment_term(m, k, rot, w, wdot, acc, g); }, mass_kg);
 }
 
 bool segment_terms(const Model& m, const Quat* rot, const Vec3* w, const Vec3* wdot,
                    const Vec3* acc, const Vec3& g, SegmentTerms* out) {
   const size_t s = m.segment_joint.size();
   if (!body_consistent(m) || (s > 0 && (!rot || !w || !wdot || !acc || !out))) return false;
-  for (size_t k = 0; k < s; ++k) {
-    const int32_t j = m.segment_joint[k];
-    const Mat3 R = rot[j].toRotationMatrix();
-    SegmentTerms& t = out[k];
-    t.com_offset_m = R * m.segment_com_local_m[k];
-    t.force_n = m.segment_mass_kg[k] * (acc[k] - g);
-    t.rotational_nm = rotational_term(R, m.body.segments[k].inertia_local_kgm2, w[j], wdot[j]);
-  }
+  for (size_t k = 0; k < s; ++k) out[k] = segment_term(m, k, rot, w, wdot, acc, g);
   return true;
 }
 
 Wrench demanded_external_wrench(const Model& m, const Vec3* pos, const SegmentTerms* terms,
                                 double* mass_kg) {
-  Wrench out;
   if (mass_kg) *mass_kg = 0;
-  if (m.joint_count() == 0 || !pos) return out;
-  out.point_m = pos[0];
-  const size_t s = m.segment_joint.size();
-  if (s == 0 || !body_consistent(m) || !terms) return out;
-  // As the overload above, term for term (identical results).
-  const Vec3 o = pos[0];
-  double mass = 0;
-  Vec3 weighted = Vec3::Zero(), moment_o = Vec3::Zero();
-  for (size_t k = 0; k < s; ++k) {
-    const int32_t j = m.segment_joint[k];
-    const SegmentTerms& t = terms[k];
-    const Vec3 c = pos[j] + t.com_offset_m;
-    weighted += m.segment_mass_kg[k] * c;
-    mass += m.segment_mass_kg[k];
-    out.force_n += t.force_n;
-    moment_o += t.rotational_nm + (c - o).cross(t.force_n);
+  if (m.joint_count() == 0 || !pos) return Wrench{};
+  if (m.segment_joint.empty() || !body_consistent(m) || !terms) {
+    Wrench out;
+    out.point_m = pos[0];
+    return out;
   }
-  if (!(mass > 0)) return Wrench{Vec3::Zero(), Vec3::Zero(), pos[0]};
-  const Vec3 G = weighted / mass;
-  out.point_m = G;
-  out.moment_nm = moment_o + (o - G).cross(out.force_n);
-  if (mass_kg) *mass_kg = mass;
-  return out;
+  return demanded_from_terms(m, pos, [terms](size_t k) { return terms[k]; }, mass_kg);
 }
 
 void segment_com_accelerations(const Model& m, const Quat* rot, const Vec3* joint_acc,
