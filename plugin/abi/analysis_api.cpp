@@ -115,6 +115,9 @@ struct plumb_analysis {
   plumb_model* owner = nullptr;
   plumb::Analysis data;
   plumb::ClipScore score;
+  plumb_score_ground score_ground = PLUMB_SCORE_GROUND_DECLARED;
+  plumb::GroundPlane score_plane;   // internal: what penetration and floating were judged against
+  std::vector<std::string> notes;   // the analysis' then the score's (analysis_get_note)
 };
 
 namespace plumb_abi {
@@ -298,21 +301,52 @@ plumb_status analysis_create(const plumb_model* model, const plumb_analysis_info
       // Penetration and floating are judged against the host's ground when
       // given, else the file's own ground plane (its origin, up axis). In
       // the real-time mode the same scorer runs over the real-time dynamics.
+      // A file plane above the hips is not a floor (file_plane_can_be_floor):
+      // then the clip's estimated ground, and a note says so.
       plumb::GroundPlane declared;
+      std::string ground_note;
       if (info->ground) {
         declared.point_m = c.position_to_internal(info->ground->point);
         declared.normal = c.direction_to_internal(info->ground->normal).normalized();
+      } else if (realtime) {
+        declared = h->data.ground;  // what the validator was given (above)
+        h->score_ground = PLUMB_SCORE_GROUND_ESTIMATED;
+        ground_note = "floating, ground_penetration: judged against the ground estimated from the clip (real "
+                      "time, none declared): a clip raised or sunk as a whole is not seen";
       } else {
         const double origin[3] = {0, 0, 0};
         double up[3] = {0, 0, 0};
         up[c.up_axis] = 1;
         declared.point_m = c.position_to_internal(origin);
         declared.normal = c.direction_to_internal(up).normalized();
+        h->score_ground = PLUMB_SCORE_GROUND_FILE;
+        double hip = 0;
+        if (!plumb::file_plane_can_be_floor(m, h->data, declared, &hip)) {
+          const double below = (h->data.ground.point_m - declared.point_m).dot(declared.normal);
+          declared = h->data.ground;
+          h->score_ground = PLUMB_SCORE_GROUND_ESTIMATED;
+          char buf[480];
+          std::snprintf(buf, sizeof buf,
+                        "floating, ground_penetration: judged against the ground estimated from the clip, not "
+                        "the file's ground plane: that plane lies above the hips (their median height on it "
+                        "%.3f m; the estimated ground %.3f m along up), so it is not a floor (a root-centred "
+                        "file); a clip raised or sunk as a whole is not seen: declare the floor (plumb "
+                        "validate --ground, plumb_analysis_info.ground) to judge against it",
+                        hip, below);
+          ground_note = buf;
+        }
       }
+      h->score_plane = declared;
       if (realtime)
         h->score.clip = h->data.realtime.clip_score;  // the validator scored every frame
       else
-        ok = plumb::score_clip(m, h->data, declared, &h->score, &why);
+        ok = plumb::score_clip(m, h->data, declared, h->score_ground == PLUMB_SCORE_GROUND_ESTIMATED, &h->score,
+                               &why);
+      if (ok) {
+        h->notes = h->data.notes;
+        if (!ground_note.empty()) h->notes.push_back(ground_note);
+        h->notes.insert(h->notes.end(), h->score.notes.begin(), h->score.notes.end());
+      }
     }
     if (!ok) {
       h->~plumb_analysis();
@@ -388,15 +422,26 @@ static plumb_status realtime_frame(const plumb::RealtimeRecord& rec, uint32_t fr
   return PLUMB_OK;
 }
 
+static void fill_summary(const plumb_analysis* a, plumb_analysis_summary* out);
+
 plumb_status analysis_get_summary(const plumb_analysis* a, plumb_analysis_summary* out) {
   if (!live_analysis(a)) return PLUMB_ERROR_INVALID_HANDLE;
   if (!out) return PLUMB_ERROR_INVALID_ARGUMENT;
-  if (out->struct_size < sizeof(plumb_analysis_summary)) return PLUMB_ERROR_STRUCT_SIZE;
+  // 1.0's summary ended with `score`; what a host's struct does not cover
+  // is neither read nor written.
+  constexpr size_t kSummaryV1 = offsetof(plumb_analysis_summary, score_ground);
+  if (out->struct_size < kSummaryV1) return PLUMB_ERROR_STRUCT_SIZE;
+  const uint32_t size = out->struct_size;
+  plumb_analysis_summary full{};
+  full.struct_size = size;
+  fill_summary(a, &full);
+  std::memcpy(out, &full, std::min<size_t>(size, sizeof full));
+  return PLUMB_OK;
+}
+
+static void fill_summary(const plumb_analysis* a, plumb_analysis_summary* out) {
   const plumb::Analysis& d = a->data;
   const plumb::AxisConversion& c = a->owner->model->conventions;
-  const uint32_t size = out->struct_size;
-  std::memset(out, 0, sizeof *out);
-  out->struct_size = size;
   out->frame_count = static_cast<uint32_t>(d.frames);
   out->event_count = static_cast<uint32_t>(d.contacts.events.size());
   switch (d.contacts.method) {
@@ -417,6 +462,18 @@ plumb_status analysis_get_summary(const plumb_analysis* a, plumb_analysis_summar
   out->ground_height_m = c.vector_to_host(d.ground.point_m).dot(c.vector_to_host(d.ground.normal));
   out->score.struct_size = sizeof(plumb_clip_score);
   plumb::fill_clip_score(a->score.clip, &out->score);
+  out->score_ground = a->score_ground;
+  out->note_count = static_cast<uint32_t>(a->notes.size());
+  out->score_ground_height_m =
+      c.vector_to_host(a->score_plane.point_m).dot(c.vector_to_host(a->score_plane.normal.normalized()));
+}
+
+plumb_status analysis_get_note(const plumb_analysis* a, uint32_t index, const char** out) {
+  if (!live_analysis(a)) return PLUMB_ERROR_INVALID_HANDLE;
+  if (!out) return PLUMB_ERROR_INVALID_ARGUMENT;
+  *out = nullptr;
+  if (index >= a->notes.size()) return PLUMB_ERROR_OUT_OF_RANGE;
+  *out = a->notes[index].c_str();
   return PLUMB_OK;
 }
 

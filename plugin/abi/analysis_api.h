@@ -11,4 +11,5 @@ void analysis_destroy(plumb_analysis* analysis);
 plumb_status analysis_get_summary(const plumb_analysis* analysis, plumb_analysis_summary* out);
 plumb_status analysis_get_frame(const plumb_analysis* analysis, uint32_t frame, plumb_frame_result* out);
 plumb_status analysis_get_event(const plumb_analysis* analysis, uint32_t index, plumb_gait_event* out);
+plumb_status analysis_get_note(const plumb_analysis* analysis, uint32_t index, const char** out);
 }  // namespace plumb_abi

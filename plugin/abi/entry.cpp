@@ -424,7 +424,7 @@ const plumb_core_v1 kCore = {
     validator_step, validator_probe, validator_reset, validator_set_ground, step_many,
     plumb_abi::analysis_create, plumb_abi::analysis_destroy, plumb_abi::analysis_get_summary,
     plumb_abi::analysis_get_frame, plumb_abi::analysis_get_event,
-    criterion_info, validator_get_clip_score,
+    criterion_info, validator_get_clip_score, plumb_abi::analysis_get_note,
 };
 
 // ------------------------------------------------------------------ entry

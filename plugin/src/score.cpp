@@ -25,7 +25,9 @@ const CriterionSpec kSpecs[kCriterionCount] = {
      "edits sustain at most 0.067 m/s, calibrated, docs/score.md)"},
     {"ground_penetration", "mm", 50.0,
      "calibrated: the bundled real captures put a sole up to 44 mm below the file's ground plane "
-     "(boxing_toes; the foot model's sole height is uncertain by a few cm, docs/score.md)"},
+     "(boxing_toes; the foot model's sole height is uncertain by a few cm, docs/score.md); 97 mm below the "
+     "clip's own estimated ground when the file's plane is not a floor (the estimate lies up to 47 mm above "
+     "the floor, cmu_01_01_hops)"},
     {"floating", "mm", 80.0,
      "calibrated: the bundled real captures keep a stance foot up to 79.5 mm above the file's ground "
      "plane (cmu_131_01_walk, standing on the balls of the feet at 7.2-7.8 s; docs/score.md)"},

@@ -41,6 +41,12 @@ inline constexpr double kFlightGravityTolerance = 0.15;
 // from a parabola over part of a flight): calibrated (docs/score.md, Real
 // time: the bundled captures at 60-120 Hz reach 0.27).
 inline constexpr double kRealtimeFlightTolerance = 0.30;
+// ground_penetration judged against the clip's own estimated ground (no
+// floor declared and the file's plane not one, file_plane_can_be_floor):
+// the criterion's 50 mm below the floor plus the most the estimate lies
+// above the floor on the bundled captures (cmu_01_01_hops: +47 mm, its
+// slow soles' 10th percentile): calibrated, docs/score.md.
+inline constexpr double kEstimatedGroundPenetrationMm = 97.0;
 
 struct CriterionSpec {
   const char* name;

@@ -7,8 +7,36 @@
 
 namespace plumb {
 
-bool score_clip(const Model& model, const Analysis& a, const GroundPlane& declared, ClipScore* out,
-                std::string* error) {
+bool file_plane_can_be_floor(const Model& model, const Analysis& a, const GroundPlane& file,
+                             double* hip_height_m) {
+  *hip_height_m = std::nan("");
+  const std::vector<int32_t>& role = model.semantics.joint_of_role;
+  const int32_t hips[2] = {role.size() > PLUMB_ROLE_HIP_L ? role[PLUMB_ROLE_HIP_L] : -1,
+                           role.size() > PLUMB_ROLE_HIP_R ? role[PLUMB_ROLE_HIP_R] : -1};
+  if ((hips[0] < 0 && hips[1] < 0) || a.frames == 0 || a.last < a.first) return true;
+  const Vec3 up = file.normal.normalized();
+  std::vector<double> h;
+  h.reserve(a.last - a.first + 1);
+  for (size_t f = a.first; f <= a.last; ++f) {
+    if (!a.frame[f].analysed) continue;
+    Vec3 mid = Vec3::Zero();
+    int count = 0;
+    for (const int32_t j : hips)
+      if (j >= 0) {
+        mid += a.position_m[f * a.joints + static_cast<size_t>(j)];
+        ++count;
+      }
+    h.push_back((mid / count - file.point_m).dot(up));
+  }
+  if (h.empty()) return true;
+  const auto mid = h.begin() + static_cast<std::ptrdiff_t>(h.size() / 2);
+  std::nth_element(h.begin(), mid, h.end());
+  *hip_height_m = *mid;
+  return *mid >= 0;
+}
+
+bool score_clip(const Model& model, const Analysis& a, const GroundPlane& declared, bool against_estimate,
+                ClipScore* out, std::string* error) {
   *out = ClipScore{};
   ScoreModel sm;
   build_score_model(model, &sm);
@@ -276,6 +304,7 @@ bool score_clip(const Model& model, const Analysis& a, const GroundPlane& declar
                              lowest_foot_height(cm, sm, pos, feet[2 * f + 1], decl, a.contacts.rest_level_m[1], 1)};
       score_ground(low, fd.in_contact, held, INFINITY, &fs.c[PLUMB_CRITERION_GROUND_PENETRATION],
                    &fs.c[PLUMB_CRITERION_FLOATING], &fs.height_offset_m);
+      if (against_estimate) fs.c[PLUMB_CRITERION_GROUND_PENETRATION].threshold = kEstimatedGroundPenetrationMm;
       score_joint_load(sm, model, rot, &a.joint_moment_nm[f * n], &fs.c[PLUMB_CRITERION_JOINT_LOAD]);
     }
     if (std::isfinite(slide[f])) {

@@ -102,8 +102,9 @@ int main(int argc, char** argv) {
   val->add_option("--ground", validate.ground,
                   "the floor at this height (file units) along the file's up axis, as a host declares its "
                   "own: stance, dynamics and score use it (default: the clip's estimate for stance and "
-                  "dynamics, and offline the file's plane at 0 for floating and penetration; with "
-                  "--realtime the estimate for all)")
+                  "dynamics, and offline the file's plane at 0 for floating and penetration unless it "
+                  "lies above the hips, a root-centred file: then the estimate; with --realtime the "
+                  "estimate for all)")
       ->check(CLI::Validator(
           [](const std::string& text) {
             char* end = nullptr;

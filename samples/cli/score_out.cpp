@@ -87,6 +87,11 @@ nlohmann::json write_score(const plumb_core_v1& core, const plumb_analysis_summa
   j["criteria"] = crit;
   j["details"] = detail;
   j["frames_scored"] = s.frame_count;
+  // What penetration and floating were judged against (plumb_score_ground).
+  const char* against = summary.score_ground == PLUMB_SCORE_GROUND_DECLARED ? "declared"
+                        : summary.score_ground == PLUMB_SCORE_GROUND_FILE   ? "file"
+                                                                            : "estimated";
+  j["ground"] = {{"judged_against", against}, {"height_m", number_or_null(summary.score_ground_height_m)}};
   return j;
 }
 

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -1168,6 +1169,13 @@ int run_validate(const ValidateArgs& a, const plumb::Library& lib, ClipOutcome* 
   plumb_analysis_summary sum{};
   sum.struct_size = sizeof sum;
   core.analysis_get_summary(an, &sum);
+  // What the analysis noted (a criterion not assessable, the ground judged against).
+  std::vector<std::string> notes;
+  if (core.struct_size >= offsetof(plumb_core_v1, analysis_get_note) + sizeof core.analysis_get_note)
+    for (uint32_t i = 0; i < sum.note_count; ++i) {
+      const char* text = nullptr;
+      if (core.analysis_get_note(an, i, &text) == PLUMB_OK && text) notes.emplace_back(text);
+    }
   {
     std::ofstream o(dir + "events.csv");
     o << "foot,event,time,frame\n";
@@ -1269,6 +1277,7 @@ int run_validate(const ValidateArgs& a, const plumb::Library& lib, ClipOutcome* 
       if (mass_fit["used_as_subject_mass"].get<bool>()) s["subject"]["mass_source"] = "fitted to the force plates";
     }
     s["score"] = write_score(core, sum, res, dir);
+    s["notes"] = notes;
     clip_score = sum.score.score;
     if (outcome) {
       outcome->frames = frames;
@@ -1310,6 +1319,7 @@ int run_validate(const ValidateArgs& a, const plumb::Library& lib, ClipOutcome* 
     std::printf("%s: %zu frames, contact %s (%s), peaks L %.0f N / R %.0f N -> %s\n", motion.source.c_str(), frames,
                 sum.contact_points, sum.motion_kind, sum.peak_vertical_n[0], sum.peak_vertical_n[1], a.out_dir.c_str());
     std::printf("score %.3f (%s)\n", clip_score, verdict_name(sum.score.verdict));
+    for (const std::string& note : notes) std::printf("note: %s\n", note.c_str());
   }
   if (a.fail_below > 0 && !(clip_score >= a.fail_below)) {
     std::fprintf(stderr, "plumb: %s: clip score %.3f is below --fail-below %.3f\n", motion.source.c_str(), clip_score,

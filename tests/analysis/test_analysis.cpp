@@ -3,6 +3,7 @@
 // fall needs no ground reaction and leaves no residual; bad clips are refused
 // with a reason.
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -328,6 +329,97 @@ TEST(Analysis, BadClipsAreRefusedWithAReason) {
   EXPECT_LT(c.analysis_create(km, nullptr, &cd, &a, &msg), 0);
   EXPECT_NE(std::string(msg.text).find("kinematics-only"), std::string::npos) << msg.text;
   c.model_destroy(km);
+  c.model_destroy(m);
+}
+
+// Which ground floating and penetration are judged against, and what the
+// analysis notes (plumb_analysis_summary 1.1, analysis_get_note). Standing
+// on the file's floor: the file's plane. The same clip with the root at the
+// file's origin (a root-centred file: the floor 95 cm below, the hips 4 cm
+// below the plane): that plane lies above the hips, so it is no floor; the
+// clip's own ground is used and noted, and the clip scores as it does
+// standing on the file's floor. A host built against 1.0 passes the summary
+// up to `score`: served, nothing written past it.
+TEST(Analysis, AFilePlaneAboveTheHipsIsNotTheFloor) {
+  Session s;
+  const plumb_core_v1& c = s.core();
+  ASSERT_GE(c.struct_size, offsetof(plumb_core_v1, analysis_get_note) + sizeof c.analysis_get_note);
+  Humanoid h;
+  plumb_model_create_info info = h.info();
+  plumb_model* m = nullptr;
+  plumb_message msg{};
+  ASSERT_EQ(c.model_create(&info, &m, &msg), PLUMB_OK) << msg.text;
+  auto run = [&](double root_y_cm, const plumb_ground* ground, plumb_analysis** a) {
+    ClipData clip(h.kJoints, 200, 100.0);
+    for (size_t k = 0; k < clip.frames; ++k) clip.root[3 * k + 1] = root_y_cm;
+    const plumb_clip_desc cd = clip.desc();
+    plumb_analysis_info ai{};
+    ai.struct_size = sizeof ai;
+    ai.ground = ground;
+    EXPECT_EQ(c.analysis_create(m, &ai, &cd, a, &msg), PLUMB_OK) << msg.text;
+    plumb_analysis_summary sum{};
+    sum.struct_size = sizeof sum;
+    EXPECT_EQ(c.analysis_get_summary(*a, &sum), PLUMB_OK);
+    return sum;
+  };
+  auto notes = [&](plumb_analysis* a, uint32_t count) {
+    std::string all;
+    for (uint32_t i = 0; i < count; ++i) {
+      const char* t = nullptr;
+      EXPECT_EQ(c.analysis_get_note(a, i, &t), PLUMB_OK);
+      all += t ? t : "(null)";
+      all += "\n";
+    }
+    const char* t = "x";
+    EXPECT_EQ(c.analysis_get_note(a, count, &t), PLUMB_ERROR_OUT_OF_RANGE);
+    EXPECT_EQ(t, nullptr);
+    EXPECT_EQ(c.analysis_get_note(a, 0, nullptr), PLUMB_ERROR_INVALID_ARGUMENT);
+    EXPECT_EQ(c.analysis_get_note(nullptr, 0, &t), PLUMB_ERROR_INVALID_HANDLE);
+    return all;
+  };
+  plumb_analysis* on_floor = nullptr;
+  const plumb_analysis_summary a = run(95, nullptr, &on_floor);
+  EXPECT_EQ(a.score_ground, PLUMB_SCORE_GROUND_FILE);
+  EXPECT_EQ(a.score_ground_height_m, 0.0);
+  EXPECT_EQ(notes(on_floor, a.note_count).find("above the hips"), std::string::npos);
+  plumb_analysis* centred = nullptr;
+  const plumb_analysis_summary b = run(0, nullptr, &centred);
+  EXPECT_EQ(b.score_ground, PLUMB_SCORE_GROUND_ESTIMATED);
+  // The soles rest 95 cm below the root; the ground estimated there.
+  EXPECT_NEAR(b.score_ground_height_m, a.ground_height_m - 0.95, 1e-6);
+  EXPECT_NEAR(b.ground_height_m, a.ground_height_m - 0.95, 1e-6);
+  const std::string said = notes(centred, b.note_count);
+  EXPECT_NE(said.find("that plane lies above the hips (their median height on it -0.040 m"), std::string::npos)
+      << said;
+  EXPECT_EQ(b.score.verdict, a.score.verdict);
+  EXPECT_NEAR(b.score.score, a.score.score, 1e-9);
+  for (int k = 0; k < PLUMB_CRITERION_COUNT; ++k)
+    EXPECT_NEAR(b.score.criteria[k].score, a.score.criteria[k].score, 1e-9) << "criterion " << k;
+  // The floor declared where the feet are: judged against it, nothing noted.
+  plumb_ground g{};
+  g.struct_size = sizeof g;
+  g.kind = PLUMB_GROUND_PLANE;
+  g.point[1] = -95;
+  g.normal[1] = 1;
+  plumb_analysis* declared = nullptr;
+  const plumb_analysis_summary d = run(0, &g, &declared);
+  EXPECT_EQ(d.score_ground, PLUMB_SCORE_GROUND_DECLARED);
+  EXPECT_NEAR(d.score_ground_height_m, -0.95, 1e-12);
+  EXPECT_EQ(notes(declared, d.note_count).find("ground"), std::string::npos);
+  // A 1.0 host: the struct ends at `score`.
+  constexpr size_t kV1 = offsetof(plumb_analysis_summary, score_ground);
+  std::vector<unsigned char> buf(sizeof(plumb_analysis_summary) + 16, 0xAB);
+  plumb_analysis_summary* old = reinterpret_cast<plumb_analysis_summary*>(buf.data());
+  old->struct_size = static_cast<uint32_t>(kV1);
+  ASSERT_EQ(c.analysis_get_summary(centred, old), PLUMB_OK);
+  EXPECT_EQ(old->frame_count, 200u);
+  EXPECT_EQ(old->score.score, b.score.score);
+  for (size_t i = kV1; i < buf.size(); ++i) ASSERT_EQ(buf[i], 0xAB) << "byte " << i << " written past a 1.0 summary";
+  old->struct_size = static_cast<uint32_t>(kV1 - 1);
+  EXPECT_EQ(c.analysis_get_summary(centred, old), PLUMB_ERROR_STRUCT_SIZE);
+  c.analysis_destroy(on_floor);
+  c.analysis_destroy(centred);
+  c.analysis_destroy(declared);
   c.model_destroy(m);
 }
 

@@ -265,3 +265,46 @@ TEST(ScoreCli, RealTimeHopsAtAGameFrameRateAndTimeWarpedArePlausible) {
   EXPECT_EQ(fs["verdict"], "implausible");
   EXPECT_EQ(fs["worst_window"]["criterion"], "unexplained_wrench");
 }
+
+// A root-centred file (its origin at the hips, the floor a leg length below
+// it; here the walk moved down 1.5 m): the file's plane lies above the hips
+// and cannot be the floor, so floating and penetration are judged against the
+// clip's own estimated ground, the summary says so, and the clip scores as
+// the walk does on its floor. The same file with its floor declared is sunk.
+TEST(ScoreCli, ARootCentredFileIsJudgedAgainstItsOwnGround) {
+  const json walk = validate(data("bvh/cmu_131_01_walk_metres.bvh"), "walk_file_ground");
+  EXPECT_EQ(walk["ground"]["judged_against"], "file");
+  EXPECT_EQ(walk["ground"]["height_m"].get<double>(), 0.0);
+  const std::string low = out_dir("walk_low") + ".bvh";
+  const Result c = plumb("corrupt --kind sink --amount 1.5 " + data("bvh/cmu_131_01_walk_metres.bvh") + " " + low);
+  ASSERT_EQ(c.code, 0) << c.err;
+  const std::string dir = out_dir("walk_low");
+  const Result r = plumb("validate " + low + " --out " + dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("note: floating, ground_penetration: judged against the ground estimated"), std::string::npos)
+      << r.out;
+  std::ifstream in(dir + "/summary.json");
+  const json sum = json::parse(in);
+  const json& s = sum["score"];
+  EXPECT_EQ(s["ground"]["judged_against"], "estimated");
+  // The estimate: the walk's own (+33 mm above its file's floor) moved down 1.5 m.
+  EXPECT_NEAR(s["ground"]["height_m"].get<double>(), 0.033 - 1.5, 0.002);
+  EXPECT_EQ(s["verdict"], "plausible");
+  EXPECT_NEAR(s["clip"].get<double>(), walk["clip"].get<double>(), 1e-3);  // 0.878 both
+  // Against the estimate a sole may lie up to 97 mm below it (the hops' 85 mm).
+  EXPECT_EQ(s["details"]["ground_penetration"]["threshold"].get<double>(), 97.0);
+  bool noted = false;
+  for (const auto& n : sum["notes"]) noted |= n.get<std::string>().find("above the hips") != std::string::npos;
+  EXPECT_TRUE(noted) << sum["notes"].dump();
+  // Declared, the floor at the file's 0 again: 1.5 m down is penetration.
+  const json declared = validate(low + " --ground 0", "walk_low_ground0");
+  EXPECT_EQ(declared["ground"]["judged_against"], "declared");
+  EXPECT_EQ(declared["verdict"], "implausible");
+  EXPECT_EQ(declared["worst_window"]["criterion"], "ground_penetration");
+  // A clip sunk 0.3 m (its hips still above the plane) is judged against the file's floor.
+  const std::string sunk = out_dir("walk_sunk03") + ".bvh";
+  ASSERT_EQ(plumb("corrupt --kind sink --amount 0.3 " + data("bvh/cmu_131_01_walk_metres.bvh") + " " + sunk).code, 0);
+  const json s03 = validate(sunk, "walk_sunk03");
+  EXPECT_EQ(s03["ground"]["judged_against"], "file");
+  EXPECT_EQ(s03["worst_window"]["criterion"], "ground_penetration");
+}

@@ -72,7 +72,7 @@ extern "C" {
 #define PLUMB_VERSION_PATCH_OF(v) ((uint32_t)(v) & 0xFFFu)
 
 #define PLUMB_VERSION_MAJOR 1
-#define PLUMB_VERSION_MINOR 0
+#define PLUMB_VERSION_MINOR 1
 #define PLUMB_VERSION_PATCH 0
 #define PLUMB_VERSION \
   PLUMB_MAKE_VERSION(PLUMB_VERSION_MAJOR, PLUMB_VERSION_MINOR, PLUMB_VERSION_PATCH)
@@ -668,6 +668,17 @@ typedef struct plumb_gait_event {
   double time_s;
 } plumb_gait_event;
 
+/* The ground penetration and floating are judged against (the analysis'
+ * own estimate is used for stance and skating whichever it is). */
+typedef int32_t plumb_score_ground;
+enum {
+  PLUMB_SCORE_GROUND_DECLARED = 0,  /* plumb_analysis_info.ground */
+  PLUMB_SCORE_GROUND_FILE = 1,      /* none given: the clip's own plane (its origin, normal along up) */
+  PLUMB_SCORE_GROUND_ESTIMATED = 2  /* none given and the file's plane lies above the hips (a
+                                     * root-centred file: not a floor; a clip moved as a whole is then
+                                     * not seen), or real time: the ground estimated from the clip */
+};
+
 #define PLUMB_TEXT_CAPACITY 1024
 typedef struct plumb_analysis_summary {
   uint32_t struct_size;
@@ -684,6 +695,11 @@ typedef struct plumb_analysis_summary {
   double peak_vertical_n[2];               /* [0] left, [1] right: estimated GRF peaks */
   double ground_height_m;                  /* along the up axis, host axes */
   plumb_clip_score score;                  /* the clip's plausibility */
+  /* Appended in 1.1 (filled when struct_size covers them; a host built
+   * against 1.0 passes the struct up to `score` and gets that part). */
+  plumb_score_ground score_ground;         /* what penetration and floating were judged against */
+  uint32_t note_count;                     /* analysis_get_note */
+  double score_ground_height_m;            /* that plane's height along the up axis, host axes (m) */
 } plumb_analysis_summary;
 
 /* --------------------------------------------------------------- core/1 */
@@ -791,6 +807,13 @@ typedef struct plumb_core_v1 {
   /* [real-time] The running clip score of a validator (since create/reset). */
   plumb_status (PLUMB_CALL *validator_get_clip_score)(const plumb_validator* validator,
                                                       plumb_clip_score* out);
+
+  /* Appended in 1.1. [thread-safe] What the analysis noted (index <
+   * plumb_analysis_summary.note_count): a criterion it could not assess and
+   * why, the ground it judged against, a clip taken as a loop. English,
+   * owned by the analysis; PLUMB_ERROR_OUT_OF_RANGE past the last. */
+  plumb_status (PLUMB_CALL *analysis_get_note)(const plumb_analysis* analysis, uint32_t index,
+                                               const char** out);
 } plumb_core_v1;
 
 /* The one exported symbol. */
