@@ -92,6 +92,14 @@ inline constexpr double kConfirmSeconds = 0.025;       // s, transitions must ho
 inline constexpr double kSwingMinElevation = 0.04;     // m, amplitude: a swing lifts the foot this much
 inline constexpr double kMaxRestOffset = 0.05;         // m, |resting level - nominal| clamp
 inline constexpr double kGroundPercentile = 0.10;
+// The real-time detector's resting levels (OnlineRestLevel): a quarter, not
+// the offline tenth. Online the samples are the clip so far, where a posture
+// held a while can be more than a tenth of them (cmu_131_01_walk's kneel at
+// 3.1-3.4 s holds the left toe 5 cm below its resting level: by 3.6 s the
+// tenth percentile had settled there, clamped at -5 cm, and the toes on the
+// ground in the kneel read 6 cm up); 0.25 and 0.5 give the same verdicts on
+// the score_eval battery (docs/score.md, Real time).
+inline constexpr double kOnlineRestPercentile = 0.25;
 inline constexpr double kConfigMinProminenceDeg = 10.0;
 inline constexpr double kConfigMinSwingFlexionDeg = 15.0;
 inline constexpr double kConfigSwingWindowS = 0.25;
@@ -392,8 +400,12 @@ struct RealtimeContactConfig {
   ContactPointSet points = ContactPointSet::kHeelToe;
   VelocityParams velocity;             // confirm_frames must be >= 1 here (0 -> 3)
   ContactPlane ground;
-  double rest_level_m[2][3] = {{0, 0, 0}, {0, 0, 0}};      // per foot, per FootPoint
   double nominal_height_m[2][3] = {{0, 0, 0}, {0, 0, 0}};  // per foot, per FootPoint
+  // Resting levels learnt online (OnlineRestLevel) when true, else these
+  // fixed ones, [foot][FootPoint] (the offline analysis' own: the detector
+  // then decides exactly as the offline velocity method, lag frames later).
+  bool learn_rest_levels = true;
+  double rest_level_m[2][3] = {{0, 0, 0}, {0, 0, 0}};
   Vec3 belt_velocity{0, 0, 0};
 };
 
@@ -406,6 +418,28 @@ struct RealtimeContactFrame {
 };
 
 // [real-time] No allocation, no exception; trivially copyable state.
+// The offline resting level's causal counterpart (contact_clip.cpp): per
+// foot point, the kOnlineRestPercentile percentile (rank floor(q (n - 1)),
+// as the offline percentile's) of its elevation above the ground (minus its
+// nominal height) over the samples so far where it moves slower than 0.39 m/s,
+// clamped to +-kMaxRestOffset, in 1 mm bins (a histogram over the clamp's
+// range and the rank's bin followed as samples come: O(1) a sample, no
+// allocation). 0 until the point's first slow sample.
+class OnlineRestLevel {
+ public:
+  static constexpr int kBins = 101;  // 1 mm over [-kMaxRestOffset, +kMaxRestOffset]
+  void reset() noexcept;
+  void add(double elevation_m) noexcept;
+  double value() const noexcept;
+  uint32_t count() const noexcept { return n_; }
+
+ private:
+  uint32_t hist_[kBins] = {};
+  uint32_t n_ = 0;
+  int q_ = 0;          // the bin holding the sample of rank floor(q (n - 1))
+  uint32_t below_ = 0; // samples in the bins below q_
+};
+
 class RealtimeContactDetector {
  public:
   void configure(const RealtimeContactConfig& c) noexcept;  // also resets
@@ -415,11 +449,19 @@ class RealtimeContactDetector {
   bool step(double time_s, const FootWorld feet[2], RealtimeContactFrame* out) noexcept;
   // End of the clip: call until false to get the last `lag` frames.
   bool flush(RealtimeContactFrame* out) noexcept;
+  // The resting levels learnt so far (OnlineRestLevel), [foot][FootPoint]:
+  // the elevation above the ground, minus the nominal height, at which each
+  // point of the set rests (0 for the others and before a point's first
+  // slow sample).
+  void rest_levels(double out[2][3]) const noexcept;
 
  private:
   void emit(const FootVelocityMachine::Decision d[2], RealtimeContactFrame* out) const noexcept;
-  FootVelocityMachine::Sample sample(int foot, int64_t g, int64_t a, int64_t b) const noexcept;
+  // The sample of frame g (speeds from frames a and b); learns the resting
+  // levels from it (after judging it against those learnt before).
+  FootVelocityMachine::Sample sample(int foot, int64_t g, int64_t a, int64_t b) noexcept;
   RealtimeContactConfig cfg_;
+  OnlineRestLevel rest_[2][3];  // [foot][FootPoint]: the set's points only
   FootVelocityMachine machine_[2];
   static constexpr int kRing = contact_rules::kMaxConfirmFrames + 4;
   double times_[kRing] = {};

@@ -200,6 +200,25 @@ void velocity_method(const FootSignals& s, ContactPointSet set, const VelocityPa
 
 // ---------------------------------------------------------------- real-time
 
+void OnlineRestLevel::reset() noexcept { *this = OnlineRestLevel{}; }
+
+void OnlineRestLevel::add(double e) noexcept {
+  if (!std::isfinite(e)) return;
+  const double c = std::clamp(e, -kMaxRestOffset, kMaxRestOffset);
+  const int b = std::clamp(static_cast<int>(std::lround((c + kMaxRestOffset) * 1000.0)), 0, kBins - 1);
+  if (n_ == UINT32_MAX) return;  // ~2 years of frames at 60 Hz: the level is long settled
+  ++hist_[b];
+  ++n_;
+  if (b < q_) ++below_;
+  const uint32_t k = static_cast<uint32_t>(std::floor(kOnlineRestPercentile * static_cast<double>(n_ - 1)));
+  while (k < below_) below_ -= hist_[--q_];
+  while (k >= below_ + hist_[q_]) below_ += hist_[q_++];
+}
+
+double OnlineRestLevel::value() const noexcept {
+  return n_ == 0 ? 0.0 : -kMaxRestOffset + 0.001 * q_;
+}
+
 void RealtimeContactDetector::configure(const RealtimeContactConfig& c) noexcept {
   cfg_ = c;
   cfg_.belt_velocity.z() = 0;
@@ -216,10 +235,12 @@ void RealtimeContactDetector::reset() noexcept {
   count_ = 0;
   flushed_last_ = false;
   for (FootVelocityMachine& m : machine_) m.reset();
+  for (auto& foot : rest_)
+    for (OnlineRestLevel& r : foot) r.reset();
 }
 
 FootVelocityMachine::Sample RealtimeContactDetector::sample(int foot, int64_t g, int64_t a,
-                                                            int64_t b) const noexcept {
+                                                            int64_t b) noexcept {
   const FootWorld& pa = feet_[a % kRing][foot];
   const FootWorld& pb = feet_[b % kRing][foot];
   const double ta = times_[a % kRing], tb = times_[b % kRing];
@@ -229,8 +250,15 @@ FootVelocityMachine::Sample RealtimeContactDetector::sample(int foot, int64_t g,
   const FootWorld& w = feet_[g % kRing][foot];
   const double* nom = cfg_.nominal_height_m[foot];
   const FootPoint sp = strike_point(cfg_.points), op = off_point(cfg_.points);
-  const double es = sole_elevation(w, sp, cfg_.ground, nom, cfg_.rest_level_m[foot][static_cast<int>(sp)]);
-  const double eo = sole_elevation(w, op, cfg_.ground, nom, cfg_.rest_level_m[foot][static_cast<int>(op)]);
+  OnlineRestLevel& rs = rest_[foot][static_cast<int>(sp)];
+  OnlineRestLevel& ro = rest_[foot][static_cast<int>(op)];
+  const double raw_s = sole_elevation(w, sp, cfg_.ground, nom, 0);
+  const double raw_o = sole_elevation(w, op, cfg_.ground, nom, 0);
+  const bool learn = cfg_.learn_rest_levels;
+  const double es = raw_s - (learn ? rs.value() : cfg_.rest_level_m[foot][static_cast<int>(sp)]);
+  const double eo = raw_o - (learn ? ro.value() : cfg_.rest_level_m[foot][static_cast<int>(op)]);
+  if (learn && s.v_strike < kToeOffSpeed) rs.add(raw_s);
+  if (learn && sp != op && s.v_off < kToeOffSpeed) ro.add(raw_o);
   s.low_strike = es < cfg_.velocity.height_gate_m;
   s.low_off = eo < cfg_.velocity.height_gate_m;
   s.land_strike = es < cfg_.velocity.landing_gate_m;
@@ -270,6 +298,11 @@ bool RealtimeContactDetector::step(double time_s, const FootWorld feet[2],
   if (!ready || !out) return ready;
   emit(d, out);
   return true;
+}
+
+void RealtimeContactDetector::rest_levels(double out[2][3]) const noexcept {
+  for (int f = 0; f < 2; ++f)
+    for (int p = 0; p < 3; ++p) out[f][p] = cfg_.learn_rest_levels ? rest_[f][p].value() : cfg_.rest_level_m[f][p];
 }
 
 bool RealtimeContactDetector::flush(RealtimeContactFrame* out) noexcept {

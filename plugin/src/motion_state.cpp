@@ -578,6 +578,7 @@ plumb_status MotionState::step(const plumb_pose* pose, plumb_frame_result* resul
   if (score_model_.valid) foot_points_world(*m.contact, s.pos, s.rot, feet);
   dyn_.valid = false;
   dyn_.in_contact[0] = dyn_.in_contact[1] = 0;
+  double rest[2][3] = {{0, 0, 0}, {0, 0, 0}};
   if (dynamics_) {
     RealtimeContactFrame out;
     if (probe) {
@@ -585,6 +586,7 @@ plumb_status MotionState::step(const plumb_pose* pose, plumb_frame_result* resul
       RealtimeContactDetector copy = contact_;
       const bool got = copy.step(pose->time_s, feet, &out);
       write_dynamics(frame, true, copy, got ? &out : nullptr, sc, result);
+      copy.rest_levels(rest);
     } else {
       filter_.push_accepted(pose->time_s, sc.seg_com, sc.seg_rot);  // accepts() held above: not tested again
       if (contact_.step(pose->time_s, feet, &out)) {
@@ -592,9 +594,10 @@ plumb_status MotionState::step(const plumb_pose* pose, plumb_frame_result* resul
         if (out.frame > newest_decided_) newest_decided_ = out.frame;
       }
       write_dynamics(frame, false, contact_, nullptr, sc, result);
+      contact_.rest_levels(rest);
     }
   }
-  if (score_model_.valid) write_score(frame, probe, sc, result);
+  if (score_model_.valid) write_score(frame, probe, sc, rest, result);
   if (!probe) {
     ++count_;
     if (++next_s_ == ring_) next_s_ = 0;
@@ -775,7 +778,8 @@ const FootWorld* MotionState::feet_at(int64_t frame, int64_t newest, bool probe)
   return probe && frame == newest ? probe_feet_ : foot_ring_[frame % kFootRing];
 }
 
-void MotionState::write_score(int64_t newest, bool probe, const StepScratch& sc, plumb_frame_result* r) {
+void MotionState::write_score(int64_t newest, bool probe, const StepScratch& sc, const double rest[2][3],
+                              plumb_frame_result* r) {
   const Model& m = *model_;
   const ContactModel& cm = *m.contact;
   const int64_t e = newest - static_cast<int64_t>(lag_);
@@ -792,7 +796,9 @@ void MotionState::write_score(int64_t newest, bool probe, const StepScratch& sc,
   if (dyn_.valid) {
     CriterionValue& uw = fs.c[PLUMB_CRITERION_UNEXPLAINED_WRENCH];
     const double com_moment = score_unexplained(score_model_, dyn_.residual, dyn_.com, dyn_.com_height, &uw, &fs);
-    const double no_rest[2][3] = {{0, 0, 0}, {0, 0, 0}};  // real time: no clip resting levels
+    // Floating and penetration against the ground itself (the resting levels
+    // learnt would hide a clip raised by up to their 5 cm clamp).
+    const double no_rest[2][3] = {{0, 0, 0}, {0, 0, 0}};
     if (ground_.kind == PLUMB_GROUND_HEIGHT_QUERY) declared = dyn_.plane;
     // Each foot's lowest point above the ground: floating, penetration, and
     // whether a stance is the detector's latency (below).
@@ -853,7 +859,7 @@ void MotionState::write_score(int64_t newest, bool probe, const StepScratch& sc,
       if (stale) uw.assessable = false;
       // Stance: the moment part, sustained over the trailing window (every
       // frame of it in stance with every possible support seen; score_frame.h).
-      if (uw.assessable && com_moment >= 0 && supports_all_seen(cm, fe, dyn_.plane, no_rest, dyn_.in_contact))
+      if (uw.assessable && com_moment >= 0 && supports_all_seen(cm, fe, dyn_.plane, rest, dyn_.in_contact))
         moment = com_moment;
       const int64_t w = clip_.window_frames();
       double low = e + 1 < w ? -1.0 : moment;
@@ -916,7 +922,6 @@ void MotionState::write_score(int64_t newest, bool probe, const StepScratch& sc,
     if (b > newest) b = newest;
     if (b > a) {
       const double dt = static_cast<double>(b - a) * nominal_dt_;
-      const double rest[2][3] = {{0, 0, 0}, {0, 0, 0}};
       const ContactPlane& g = dyn_.valid ? dyn_.plane : declared;
       slide = planted_slide_speed(cm, score_model_, feet_of(e), feet_of(a), feet_of(b), dt, g, rest, belt_,
                                   dyn_.in_contact);

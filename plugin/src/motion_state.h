@@ -140,7 +140,10 @@ class MotionState {
   // and, for a step, into the running clip score.
   // The score's per-frame history (slide, noise and flight state): none.
   void clear_score_history();
-  void write_score(int64_t newest, bool probe, const StepScratch& sc, plumb_frame_result* result);
+  // rest: the stance detector's resting levels after this frame (skating's
+  // planted band and the supports' test, as offline; not floating).
+  void write_score(int64_t newest, bool probe, const StepScratch& sc, const double rest[2][3],
+                   plumb_frame_result* result);
   // Foot points of a frame still in the ring (kFootRing > lag + the skate
   // half-base); the probe's newest frame lives in probe_feet_.
   const FootWorld* feet_at(int64_t frame, int64_t newest, bool probe) const;

@@ -197,8 +197,11 @@ double planted_slide_speed(const ContactModel& cm, const ScoreModel& sm, const F
     for (FootPoint p : kPoints) {
       if (!set_has(sm.points, p) || !cm.foot[f].has(p)) continue;
       const int k = static_cast<int>(p);
+      // Within the band now and at the window's start: on the ground
+      // throughout, not a foot coming down onto it (a landing).
       const double c = g.height(now[f].at(p)) - cm.foot[f].nominal_height_m[k] - rest[f][k];
-      if (!(c < contact_rules::kStanceBand) && !in_contact[f]) continue;
+      const double c_a = g.height(a[f].at(p)) - cm.foot[f].nominal_height_m[k] - rest[f][k];
+      if (!(c < contact_rules::kStanceBand && c_a < contact_rules::kStanceBand) && !in_contact[f]) continue;
       Vec3 v = (b[f].at(p) - a[f].at(p)) / dt - belt;
       v -= v.dot(g.normal) * g.normal;
       const double s = v.norm();

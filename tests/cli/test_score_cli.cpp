@@ -308,3 +308,24 @@ TEST(ScoreCli, ARootCentredFileIsJudgedAgainstItsOwnGround) {
   EXPECT_EQ(s03["ground"]["judged_against"], "file");
   EXPECT_EQ(s03["worst_window"]["criterion"], "ground_penetration");
 }
+
+// Real time against the file's floor, as a game host declares its own: the
+// CMU feet rest 33-47 mm above it (their heel 5 cm above their toe), so with
+// resting levels of zero the stance detector missed much of the stance (the
+// walk scored 0.259 on joint_load, the hops 0). It learns the levels online
+// now (OnlineRestLevel): the walk 0.822 and the hops 0.998 reached, as on the
+// estimated ground; the walk held in place still slides.
+TEST(ScoreCli, RealTimeAgainstTheFileFloorUnderRestingFeet) {
+  const json walk = validate(data("bvh/cmu_131_01_walk_metres.bvh") + " --realtime --ground 0", "rt_walk_ground0");
+  EXPECT_EQ(walk["verdict"], "plausible");
+  EXPECT_GT(walk["clip"].get<double>(), 0.75);
+  EXPECT_EQ(walk["ground"]["judged_against"], "declared");
+  const json hops = validate(data("bvh/cmu_01_01_hops.bvh") + " --realtime --ground 0", "rt_hops_ground0");
+  EXPECT_EQ(hops["verdict"], "plausible");
+  EXPECT_GT(hops["clip"].get<double>(), 0.9);
+  const std::string held = out_dir("walk_in_place") + ".bvh";
+  ASSERT_EQ(plumb("corrupt --kind in_place " + data("bvh/cmu_131_01_walk_metres.bvh") + " " + held).code, 0);
+  const json ip = validate(held + " --realtime --ground 0", "rt_in_place_ground0");
+  EXPECT_EQ(ip["verdict"], "implausible");
+  EXPECT_EQ(ip["worst_window"]["criterion"], "foot_skating");
+}

@@ -14,6 +14,7 @@ RealtimeContactConfig config_from(const ContactModel& cm, const ContactResult& r
   c.velocity.confirm_frames = r.confirm_frames;
   c.ground = r.ground.plane;
   c.belt_velocity = r.frame.belt_velocity;
+  c.learn_rest_levels = false;  // the offline levels: the same decisions
   for (int f = 0; f < 2; ++f)
     for (int p = 0; p < 3; ++p) {
       c.rest_level_m[f][p] = r.rest_level_m[f][p];
@@ -215,4 +216,74 @@ TEST(ContactRealtime, OnePointSetHysteresis) {
   EXPECT_EQ(contact[90], 1);  // 0.45: in the band
   EXPECT_EQ(contact[99], 1);
   for (int x : contact) EXPECT_NE(x, -1);
+}
+
+// OnlineRestLevel against a reference written here from its definition: the
+// sample of rank floor(q (n - 1)) among the samples so far, each clamped to
+// +-5 cm and rounded to the millimetre; NaN ignored; 0 before any sample.
+TEST(ContactRealtime, OnlineRestLevelIsThePercentileOfTheSamplesSoFar) {
+  OnlineRestLevel r;
+  EXPECT_EQ(r.value(), 0.0);
+  std::vector<double> seen;  // clamped, in mm
+  uint64_t x = 88172645463325252ull;
+  for (int i = 0; i < 3000; ++i) {
+    x ^= x << 13, x ^= x >> 7, x ^= x << 17;  // xorshift64
+    // Mostly a stance level near +12 mm, a fifth far below or above the clamp.
+    double e = 0.012 + 1e-3 * (static_cast<double>(x % 2001) / 100.0 - 10.0);
+    if (i % 5 == 0) e = (x >> 20) % 2 ? -0.2 : 0.3;
+    if (i == 7) e = std::nan("");
+    r.add(e);
+    if (std::isfinite(e)) seen.push_back(std::lround(std::clamp(e, -0.05, 0.05) * 1000.0));
+    ASSERT_EQ(r.count(), seen.size());
+    std::vector<double> s = seen;
+    std::sort(s.begin(), s.end());
+    const size_t k = static_cast<size_t>(std::floor(contact_rules::kOnlineRestPercentile * (s.size() - 1)));
+    ASSERT_NEAR(r.value(), s[k] / 1000.0, 1e-12) << "after " << i + 1 << " samples";
+  }
+}
+
+// Learnt resting levels on real captures: the detector decides as the
+// offline velocity method (which knows the whole clip's levels) on most
+// frames, also against a declared floor 4 cm below where the feet rest,
+// where resting levels of zero miss much of the stance.
+TEST(ContactRealtime, LearntRestLevelsDecideAsTheOfflineMethod) {
+  for (const char* file : {"cmu_131_01_walk.bvh", "cmu_01_01_hops.bvh", "boxing_toes.bvh"}) {
+    SCOPED_TRACE(file);
+    auto lc = load_bvh_clip(file);
+    ASSERT_TRUE(lc);
+    const ContactResult r = detect_contacts(lc->cm, lc->clip, velocity_only());
+    ASSERT_TRUE(r.ok);
+    const size_t n = lc->clip.frames();
+    auto agreement = [&](const RealtimeContactConfig& cfg) {
+      const Streamed s = stream(lc->clip, cfg);
+      EXPECT_EQ(s.allocations, 0);
+      size_t same = 0;
+      for (int f = 0; f < 2; ++f)
+        for (size_t i = 0; i < n; ++i) same += r.contact[f][i] == s.contact[f][i];
+      return static_cast<double>(same) / (2.0 * n);
+    };
+    RealtimeContactConfig learnt = config_from(lc->cm, r);
+    learnt.learn_rest_levels = true;
+    const double a = agreement(learnt);
+    EXPECT_GT(a, 0.98) << "learnt, on the estimated ground";  // 0.991-1.000 reached
+    // The floor declared 4 cm below the estimate (the CMU feet rest 33-47 mm
+    // above their file's floor).
+    RealtimeContactConfig lower = learnt;
+    lower.ground.point -= 0.04 * lower.ground.normal;
+    const double b = agreement(lower);
+    EXPECT_GT(b, 0.95) << "learnt, the floor 4 cm below";  // 0.960-0.998 reached
+    RealtimeContactConfig fixed0 = lower;
+    fixed0.learn_rest_levels = false;
+    for (auto& foot : fixed0.rest_level_m)
+      for (double& v : foot) v = 0;
+    const double c = agreement(fixed0);
+    RealtimeContactConfig zero_est = fixed0;
+    zero_est.ground = learnt.ground;
+    const double d = agreement(zero_est);
+    std::printf("%s: learnt %.3f, the floor 4 cm below %.3f; levels of zero %.3f, there %.3f\n", file, a, b, d, c);
+    EXPECT_GT(b, c + 0.2) << "learning gains little over levels of zero";  // 0.43-0.71 with zeros
+    // On the estimated ground zeros are near the levels already (the boxing's
+    // feet rest on it: 0.993 with zeros, 0.991 learnt; the walk 0.794, 0.999).
+    EXPECT_GE(a, d - 0.01) << "on the estimated ground";
+  }
 }
