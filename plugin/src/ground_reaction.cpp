@@ -233,9 +233,20 @@ double split_distance(const Foot2& a, const Foot2& b, double share, P2 c, double
 
 // The admissible share nearest to `preferred` (d(share) is convex in share:
 // the slices of a convex set), else the share that misses least.
-double choose_share(const Foot2& a, const Foot2& b, double preferred, P2 c, double widen) {
+// When the preferred share is admissible (the usual case), *preferred_dist
+// and *preferred_nearest receive split_distance's answer for it (the caller
+// needs it: not computed twice); else *preferred_dist is NaN.
+double choose_share(const Foot2& a, const Foot2& b, double preferred, P2 c, double widen, double* preferred_dist,
+                    P2* preferred_nearest) {
   auto d = [&](double s) { return split_distance(a, b, s, c, widen); };
-  if (d(preferred) <= kCopToleranceM) return preferred;
+  *preferred_dist = std::nan("");
+  {
+    const double at = split_distance(a, b, preferred, c, widen, preferred_nearest);
+    if (at <= kCopToleranceM) {
+      *preferred_dist = at;
+      return preferred;
+    }
+  }
   const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
   double lo = 0, hi = 1;
   double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo);
@@ -511,9 +522,10 @@ bool double_support_reaction(const Wrench& demanded, const GroundPlane& plane,
     return true;
   }
   const double w = limits.foot_half_width_m;
-  const double share = choose_share(fa, fb, preferred, d.cop, w);
+  double at_preferred = 0;
   P2 y;
-  out->cop_outside_m = split_distance(fa, fb, share, d.cop, w, &y);
+  const double share = choose_share(fa, fb, preferred, d.cop, w, &at_preferred, &y);
+  out->cop_outside_m = std::isnan(at_preferred) ? split_distance(fa, fb, share, d.cop, w, &y) : at_preferred;
   P2 ca, cb;
   const bool interior = share == preferred && out->cop_outside_m == 0;
   const bool anchored =
