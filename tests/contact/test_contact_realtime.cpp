@@ -140,19 +140,27 @@ TEST(ContactRealtime, SameAsOfflineOnATreadmillInTheBeltFrame) {
   EXPECT_LT(on, g.clip.frames() / 4);
 }
 
-// Real mocap noise: every frame and event identical on the bundled clips.
-TEST(ContactRealtime, SameAsOfflineOnRealClips) {
+// Calls f(file, clip, offline velocity-method result) for each bundled BVH capture.
+template <class F>
+void for_each_real_clip(F&& f) {
   for (const char* file : {"cmu_131_01_walk.bvh", "cmu_01_01_hops.bvh", "boxing_toes.bvh"}) {
     SCOPED_TRACE(file);
     auto lc = load_bvh_clip(file);
     ASSERT_TRUE(lc);
     const ContactResult r = detect_contacts(lc->cm, lc->clip, velocity_only());
     ASSERT_TRUE(r.ok);
+    f(file, lc.get(), r);
+  }
+}
+
+// Real mocap noise: every frame and event identical on the bundled clips.
+TEST(ContactRealtime, SameAsOfflineOnRealClips) {
+  for_each_real_clip([](const char*, const LoadedClip* lc, const ContactResult& r) {
     const Streamed s = stream(lc->clip, config_from(lc->cm, r));
     EXPECT_EQ(s.late, 0);
     EXPECT_EQ(s.allocations, 0);
     expect_same(r, s, lc->clip.frames());
-  }
+  });
 }
 
 TEST(ContactRealtime, LagIsTheConfirmationAndResetRestarts) {
@@ -247,12 +255,7 @@ TEST(ContactRealtime, OnlineRestLevelIsThePercentileOfTheSamplesSoFar) {
 // frames, also against a declared floor 4 cm below where the feet rest,
 // where resting levels of zero miss much of the stance.
 TEST(ContactRealtime, LearntRestLevelsDecideAsTheOfflineMethod) {
-  for (const char* file : {"cmu_131_01_walk.bvh", "cmu_01_01_hops.bvh", "boxing_toes.bvh"}) {
-    SCOPED_TRACE(file);
-    auto lc = load_bvh_clip(file);
-    ASSERT_TRUE(lc);
-    const ContactResult r = detect_contacts(lc->cm, lc->clip, velocity_only());
-    ASSERT_TRUE(r.ok);
+  for_each_real_clip([](const char* file, const LoadedClip* lc, const ContactResult& r) {
     const size_t n = lc->clip.frames();
     auto agreement = [&](const RealtimeContactConfig& cfg) {
       const Streamed s = stream(lc->clip, cfg);
@@ -285,5 +288,5 @@ TEST(ContactRealtime, LearntRestLevelsDecideAsTheOfflineMethod) {
     // On the estimated ground zeros are near the levels already (the boxing's
     // feet rest on it: 0.993 with zeros, 0.991 learnt; the walk 0.794, 0.999).
     EXPECT_GE(a, d - 0.01) << "on the estimated ground";
-  }
+  });
 }
