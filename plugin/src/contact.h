@@ -461,7 +461,7 @@ class RealtimeContactDetector {
   // levels from it (after judging it against those learnt before).
   FootVelocityMachine::Sample sample(int foot, int64_t g, int64_t a, int64_t b) noexcept;
   RealtimeContactConfig cfg_;
-  OnlineRestLevel rest_[2][3];  // [foot][FootPoint]: the set's points only
+  OnlineRestLevel rest_[2][2];  // [foot][0: the set's strike point, 1: its off point]
   FootVelocityMachine machine_[2];
   static constexpr int kRing = contact_rules::kMaxConfirmFrames + 4;
   double times_[kRing] = {};

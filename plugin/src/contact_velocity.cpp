@@ -250,8 +250,8 @@ FootVelocityMachine::Sample RealtimeContactDetector::sample(int foot, int64_t g,
   const FootWorld& w = feet_[g % kRing][foot];
   const double* nom = cfg_.nominal_height_m[foot];
   const FootPoint sp = strike_point(cfg_.points), op = off_point(cfg_.points);
-  OnlineRestLevel& rs = rest_[foot][static_cast<int>(sp)];
-  OnlineRestLevel& ro = rest_[foot][static_cast<int>(op)];
+  OnlineRestLevel& rs = rest_[foot][0];
+  OnlineRestLevel& ro = sp != op ? rest_[foot][1] : rest_[foot][0];
   const double raw_s = sole_elevation(w, sp, cfg_.ground, nom, 0);
   const double raw_o = sole_elevation(w, op, cfg_.ground, nom, 0);
   const bool learn = cfg_.learn_rest_levels;
@@ -301,8 +301,13 @@ bool RealtimeContactDetector::step(double time_s, const FootWorld feet[2],
 }
 
 void RealtimeContactDetector::rest_levels(double out[2][3]) const noexcept {
-  for (int f = 0; f < 2; ++f)
-    for (int p = 0; p < 3; ++p) out[f][p] = cfg_.learn_rest_levels ? rest_[f][p].value() : cfg_.rest_level_m[f][p];
+  const FootPoint sp = strike_point(cfg_.points), op = off_point(cfg_.points);
+  for (int f = 0; f < 2; ++f) {
+    for (int p = 0; p < 3; ++p) out[f][p] = cfg_.learn_rest_levels ? 0.0 : cfg_.rest_level_m[f][p];
+    if (!cfg_.learn_rest_levels) continue;
+    out[f][static_cast<int>(sp)] = rest_[f][0].value();
+    if (op != sp) out[f][static_cast<int>(op)] = rest_[f][1].value();
+  }
 }
 
 bool RealtimeContactDetector::flush(RealtimeContactFrame* out) noexcept {
