@@ -306,8 +306,7 @@ plumb_status analysis_create(const plumb_model* model, const plumb_analysis_info
       plumb::GroundPlane declared;
       std::string ground_note;
       if (info->ground) {
-        declared.point_m = c.position_to_internal(info->ground->point);
-        declared.normal = c.direction_to_internal(info->ground->normal).normalized();
+        declared = opt.ground;  // checked and converted above (ground_plane_to_internal)
       } else if (realtime) {
         declared = h->data.ground;  // what the validator was given (above)
         h->score_ground = PLUMB_SCORE_GROUND_ESTIMATED;
@@ -465,7 +464,7 @@ static void fill_summary(const plumb_analysis* a, plumb_analysis_summary* out) {
   out->score_ground = a->score_ground;
   out->note_count = static_cast<uint32_t>(a->notes.size());
   out->score_ground_height_m =
-      c.vector_to_host(a->score_plane.point_m).dot(c.vector_to_host(a->score_plane.normal.normalized()));
+      c.vector_to_host(a->score_plane.point_m).dot(c.vector_to_host(a->score_plane.normal));
 }
 
 plumb_status analysis_get_note(const plumb_analysis* a, uint32_t index, const char** out) {

@@ -462,6 +462,9 @@ class RealtimeContactDetector {
   FootVelocityMachine::Sample sample(int foot, int64_t g, int64_t a, int64_t b) noexcept;
   RealtimeContactConfig cfg_;
   OnlineRestLevel rest_[2][2];  // [foot][0: the set's strike point, 1: its off point]
+  // The resting level in use for a foot's strike (slot 0) or off point (1):
+  // the learnt one, or the configured one when not learning.
+  double level(int foot, int slot) const noexcept;
   FootVelocityMachine machine_[2];
   static constexpr int kRing = contact_rules::kMaxConfirmFrames + 4;
   double times_[kRing] = {};

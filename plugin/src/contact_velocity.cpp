@@ -203,10 +203,9 @@ void velocity_method(const FootSignals& s, ContactPointSet set, const VelocityPa
 void OnlineRestLevel::reset() noexcept { *this = OnlineRestLevel{}; }
 
 void OnlineRestLevel::add(double e) noexcept {
-  if (!std::isfinite(e)) return;
+  if (!std::isfinite(e) || n_ == UINT32_MAX) return;  // (~2 years of frames at 60 Hz: long settled)
   const double c = std::clamp(e, -kMaxRestOffset, kMaxRestOffset);
   const int b = std::clamp(static_cast<int>(std::lround((c + kMaxRestOffset) * 1000.0)), 0, kBins - 1);
-  if (n_ == UINT32_MAX) return;  // ~2 years of frames at 60 Hz: the level is long settled
   ++hist_[b];
   ++n_;
   if (b < q_) ++below_;
@@ -250,15 +249,13 @@ FootVelocityMachine::Sample RealtimeContactDetector::sample(int foot, int64_t g,
   const FootWorld& w = feet_[g % kRing][foot];
   const double* nom = cfg_.nominal_height_m[foot];
   const FootPoint sp = strike_point(cfg_.points), op = off_point(cfg_.points);
-  OnlineRestLevel& rs = rest_[foot][0];
-  OnlineRestLevel& ro = sp != op ? rest_[foot][1] : rest_[foot][0];
+  const int off_slot = sp != op ? 1 : 0;
   const double raw_s = sole_elevation(w, sp, cfg_.ground, nom, 0);
   const double raw_o = sole_elevation(w, op, cfg_.ground, nom, 0);
-  const bool learn = cfg_.learn_rest_levels;
-  const double es = raw_s - (learn ? rs.value() : cfg_.rest_level_m[foot][static_cast<int>(sp)]);
-  const double eo = raw_o - (learn ? ro.value() : cfg_.rest_level_m[foot][static_cast<int>(op)]);
-  if (learn && s.v_strike < kToeOffSpeed) rs.add(raw_s);
-  if (learn && sp != op && s.v_off < kToeOffSpeed) ro.add(raw_o);
+  const double es = raw_s - level(foot, 0);
+  const double eo = raw_o - level(foot, off_slot);
+  if (cfg_.learn_rest_levels && s.v_strike < kToeOffSpeed) rest_[foot][0].add(raw_s);
+  if (cfg_.learn_rest_levels && off_slot == 1 && s.v_off < kToeOffSpeed) rest_[foot][1].add(raw_o);
   s.low_strike = es < cfg_.velocity.height_gate_m;
   s.low_off = eo < cfg_.velocity.height_gate_m;
   s.land_strike = es < cfg_.velocity.landing_gate_m;
@@ -300,13 +297,18 @@ bool RealtimeContactDetector::step(double time_s, const FootWorld feet[2],
   return true;
 }
 
+double RealtimeContactDetector::level(int foot, int slot) const noexcept {
+  if (cfg_.learn_rest_levels) return rest_[foot][slot].value();
+  const FootPoint p = slot == 0 ? strike_point(cfg_.points) : off_point(cfg_.points);
+  return cfg_.rest_level_m[foot][static_cast<int>(p)];
+}
+
 void RealtimeContactDetector::rest_levels(double out[2][3]) const noexcept {
   const FootPoint sp = strike_point(cfg_.points), op = off_point(cfg_.points);
   for (int f = 0; f < 2; ++f) {
     for (int p = 0; p < 3; ++p) out[f][p] = cfg_.learn_rest_levels ? 0.0 : cfg_.rest_level_m[f][p];
-    if (!cfg_.learn_rest_levels) continue;
-    out[f][static_cast<int>(sp)] = rest_[f][0].value();
-    if (op != sp) out[f][static_cast<int>(op)] = rest_[f][1].value();
+    out[f][static_cast<int>(sp)] = level(f, 0);
+    if (op != sp) out[f][static_cast<int>(op)] = level(f, 1);
   }
 }
 
